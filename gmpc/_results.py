@@ -1,0 +1,126 @@
+"""Result objects: frozen dataclasses with read-only arrays and a JSON-ready `to_dict`.
+
+Use :func:`result` instead of ``@dataclass`` for every value gmpc returns. It applies
+``frozen=True, slots=True, kw_only=True, eq=False`` (``eq=False`` because the default
+equality raises on array fields), copies array fields and marks them read-only, and
+gives a short ``repr`` that leaves out long arrays.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import Any, TypeVar
+
+import numpy as np
+
+__all__ = ["Result", "result", "readonly", "to_jsonable", "Contact"]
+
+T = TypeVar("T")
+
+# Arrays longer than this are shown as "<array (n, d)>" in repr.
+_REPR_ARRAY_LIMIT = 6
+
+
+def readonly(value: Any) -> np.ndarray:
+    """Return a read-only float copy of an array-like."""
+    arr = np.array(value, dtype=np.float64, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+def to_jsonable(value: Any) -> Any:
+    """Convert a result value to plain JSON types (lists, floats, dicts, str, None)."""
+    if isinstance(value, Result):
+        return value.to_dict()
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, enum.Enum):
+        return value.value
+    if isinstance(value, np.generic):
+        return to_jsonable(value.item())
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [to_jsonable(v) for v in value]
+    return value
+
+
+class Result:
+    """Base of gmpc's result dataclasses."""
+
+    __slots__ = ()
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray) and v.flags.writeable:
+                if v.dtype.kind in "fiu":
+                    object.__setattr__(self, f.name, readonly(v))
+                else:
+                    c = v.copy()
+                    c.setflags(write=False)
+                    object.__setattr__(self, f.name, c)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the result as a dictionary of plain JSON-ready values.
+
+        Fields declared with ``metadata={"dict": False}`` are left out; properties
+        listed in the class attribute ``_extra_dict`` are added.
+        """
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            if f.metadata.get("dict", True):
+                out[f.name] = to_jsonable(getattr(self, f.name))
+        for name in getattr(type(self), "_extra_dict", ()):
+            out[name] = to_jsonable(getattr(self, name))
+        return out
+
+    def __repr__(self) -> str:
+        parts = []
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            if not f.repr:
+                continue
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray):
+                if v.size > _REPR_ARRAY_LIMIT or v.ndim > 1:
+                    text = f"<array {v.shape}>"
+                else:
+                    text = np.array2string(v, precision=6, separator=", ")
+            elif isinstance(v, float):
+                text = f"{v:.9g}"
+            elif isinstance(v, tuple | list) and len(v) > _REPR_ARRAY_LIMIT:
+                text = f"<{len(v)} items>"
+            else:
+                text = repr(v)
+            parts.append(f"{f.name}={text}")
+        return f"{type(self).__name__}({', '.join(parts)})"
+
+
+def result(cls: type[T]) -> type[T]:
+    """Make `cls` a frozen, slotted, keyword-only result dataclass."""
+    return dataclasses.dataclass(frozen=True, slots=True, kw_only=True, eq=False,
+                                 repr=False)(cls)
+
+
+@result
+class Contact(Result):
+    """A data point that defines a Chebyshev-type solution.
+
+    Attributes
+    ----------
+    index : int
+        The row of the point in the input.
+    role : str
+        Where it touches the zone: ``"outer"``/``"inner"`` (circles, spheres) or
+        ``"upper"``/``"lower"`` (lines, planes).
+    deviation : float
+        Its signed deviation from the reference feature.
+    """
+
+    index: int
+    role: str
+    deviation: float = 0.0

@@ -1,0 +1,36 @@
+"""The ``gmpc`` command line.
+
+Commands are thin: each parses its arguments, calls one library function and prints
+the result. They are imported only when invoked, so ``gmpc --help`` stays fast.
+To add a command, add a line to ``_COMMANDS``: name -> (module, attribute).
+"""
+
+from __future__ import annotations
+
+import click
+
+from ._common import GmpcGroup
+
+__all__ = ["main", "cli"]
+
+_COMMANDS: dict[str, tuple[str, str]] = {
+    "fit": ("gmpc.cli._fit", "fit"),
+}
+
+
+@click.group(cls=GmpcGroup, lazy_commands=_COMMANDS,
+             context_settings={"help_option_names": ["-h", "--help"]})
+@click.option("-v", "--verbose", is_flag=True,
+              help="Show full tracebacks for errors (for bug reports).")
+@click.version_option(package_name="gmpc", prog_name="gmpc")
+@click.pass_context
+def cli(ctx: click.Context, verbose: bool) -> None:
+    """gmpc: plan CMM inspections, evaluate form tolerances, decide acceptance."""
+    ctx.ensure_object(dict)
+    ctx.obj["verbose"] = verbose
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the ``gmpc`` console script."""
+    cli.main(args=argv, prog_name="gmpc")
+

@@ -1,0 +1,101 @@
+"""``gmpc fit``: fit a feature to the points in a file."""
+
+from __future__ import annotations
+
+import math
+
+import click
+import numpy as np
+
+from ._common import echo_json
+
+_FEATURES = ("line", "plane", "circle", "sphere", "cylinder")
+
+
+def _parse_columns(text: str | None) -> tuple[int, ...] | None:
+    if text is None:
+        return None
+    try:
+        cols = tuple(int(t) for t in text.split(","))
+    except ValueError:
+        raise click.BadParameter(
+            f"expected comma-separated column numbers such as 0,1, got {text!r}."
+        ) from None
+    if any(c < 0 for c in cols):
+        raise click.BadParameter("column numbers start at 0.")
+    return cols
+
+
+def _fmt_vec(v) -> str:
+    return "  ".join(f"{x: .10f}" for x in np.asarray(v))
+
+
+def format_fit(feature: str, fit) -> str:
+    """Human-readable summary of a fit."""
+    d = fit.to_dict()
+    method = fit.method.replace("_", " ")
+    lines = [f"{feature} fit: {method}, {fit.n_points} points ({fit.algorithm})"]
+
+    def row(label: str, value: str) -> None:
+        lines.append(f"  {label:<18}{value}")
+
+    if feature in ("circle", "sphere"):
+        row("center", _fmt_vec(fit.center))
+        row("radius", f"{fit.radius:.10f}")
+        row("diameter", f"{fit.diameter:.10f}")
+    if feature == "circle" and fit.normal is not None:
+        row("plane normal", _fmt_vec(fit.normal))
+    if feature == "line":
+        row("point", _fmt_vec(fit.point))
+        row("direction", _fmt_vec(fit.direction))
+    if feature == "plane":
+        row("point", _fmt_vec(fit.point))
+        row("normal", _fmt_vec(fit.normal))
+    if feature == "cylinder":
+        row("axis point", _fmt_vec(fit.point))
+        row("axis", _fmt_vec(fit.axis))
+        row("radius", f"{fit.radius:.10f}")
+    label = {"line": "straightness", "plane": "flatness", "circle": "roundness",
+             "sphere": "sphericity", "cylinder": "cylindricity"}[feature]
+    row(label, f"{fit.form_error:.10g}")
+    row("rms residual", f"{fit.rms:.6g}")
+    if feature == "circle":
+        row("arc coverage", f"{math.degrees(fit.arc_coverage):.2f} deg")
+    errs = d.get("std_errors")
+    if errs:
+        row("std. uncertainty", ", ".join(f"{k} {v:.3g}" for k, v in errs.items()))
+    row("condition", f"{fit.condition_number:.3g}")
+    certified = "yes" if fit.certified else "no"
+    row("certified", certified + ("" if not fit.contacts else
+                                  f" ({len(fit.contacts)} contacts)"))
+    for note in getattr(fit, "notes", ()):
+        row("note", note)
+    return "\n".join(lines)
+
+
+@click.command()
+@click.argument("feature", type=click.Choice(_FEATURES))
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--method", "-m", default="least-squares", show_default=True,
+              help="Association criterion, e.g. least-squares, minimum-zone.")
+@click.option("--columns", default=None, metavar="I,J[,K]",
+              help="Use only these (0-based) columns of the file.")
+@click.option("--json", "as_json", is_flag=True, help="Print the full result as JSON.")
+def fit(feature: str, file: str, method: str, columns: str | None, as_json: bool) -> None:
+    """Fit FEATURE to the points in FILE.
+
+    FILE is CSV, TSV or whitespace text (an optional header row, # comments) or a
+    .npy array, one point per row.
+    """
+    from .. import geometry
+    from ..io import read_points
+
+    points = read_points(file, columns=_parse_columns(columns))
+    func = getattr(geometry, f"fit_{feature}")
+    result = func(points, method=method)
+    if as_json:
+        out = result.to_dict()
+        out["feature"] = feature
+        echo_json(out)
+    else:
+        click.echo(format_fit(feature, result))

@@ -1,0 +1,134 @@
+"""The public fitting functions, one per feature, each with a `method` option."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from . import _leastsq, _thesis
+from ._registry import dispatch, register
+from ._results import CircleFit, CylinderFit, LineFit, PlaneFit, SphereFit
+
+__all__ = ["fit_line", "fit_plane", "fit_circle", "fit_sphere", "fit_cylinder"]
+
+register("line", "least_squares", dims=(2, 3), min_points=2)(_leastsq.line_least_squares)
+register("plane", "least_squares", dims=(3,), min_points=3)(_leastsq.plane_least_squares)
+register("plane", "vertical_least_squares", dims=(3,), min_points=3)(
+    _thesis.plane_vertical_least_squares)
+register("circle", "least_squares", dims=(2, 3), min_points=3)(
+    _leastsq.circle_least_squares)
+register("circle", "limacon", dims=(2,), min_points=3)(_thesis.circle_limacon)
+register("sphere", "least_squares", dims=(3,), min_points=4)(
+    _leastsq.sphere_least_squares)
+register("cylinder", "least_squares", dims=(3,), min_points=5)(
+    _leastsq.cylinder_least_squares)
+
+
+def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> LineFit:
+    """Fit a straight line to 2-D or 3-D points.
+
+    Parameters
+    ----------
+    points : (n, 2) or (n, 3) array_like
+        The measured points, n >= 2.
+    method : str
+        ``"least_squares"`` (Gaussian, orthogonal distances).
+    **options
+        Method-specific keyword options.
+
+    Returns
+    -------
+    LineFit
+        For 2-D points the deviations are signed along `normal` and `form_error`
+        is their peak-to-valley (straightness). For 3-D points they are distances
+        from the line and `form_error` is the diameter of the coaxial cylinder
+        that holds every point.
+
+    Examples
+    --------
+    >>> import gmpc
+    >>> fit = gmpc.fit_line([[0, 0], [1, 0.1], [2, 0], [3, 0.1]])
+    >>> round(fit.form_error, 6)
+    0.120008
+    """
+    return dispatch("line", points, method, options)
+
+
+def fit_plane(points: Any, *, method: str = "least_squares", **options: Any) -> PlaneFit:
+    """Fit a plane to 3-D points.
+
+    Parameters
+    ----------
+    points : (n, 3) array_like
+        The measured points, n >= 3, not all on one line.
+    method : str
+        ``"least_squares"`` (orthogonal) or ``"vertical_least_squares"`` (the
+        thesis's z = a x + b y + c, §3.6.1).
+
+    Returns
+    -------
+    PlaneFit
+        `form_error` is the flatness: the peak-to-valley of the signed deviations.
+    """
+    return dispatch("plane", points, method, options)
+
+
+def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) -> CircleFit:
+    """Fit a circle to 2-D points, or to 3-D points lying in a plane.
+
+    3-D points are first fitted by a least-squares plane and projected onto it, as
+    NIST's reference software does; the result then carries the plane `normal`.
+
+    Parameters
+    ----------
+    points : (n, 2) or (n, 3) array_like
+        The measured points, n >= 3, not all on one line.
+    method : str
+        ``"least_squares"`` (orthogonal, Gauss-Newton to the float64 limit) or
+        ``"limacon"`` (the thesis's formula a = 2 sum(x)/n, b = 2 sum(y)/n,
+        R = sum(r)/n for equally spaced radii about the origin; option
+        ``radii=`` gives the polar ordinates read from a chart).
+
+    Returns
+    -------
+    CircleFit
+        `form_error` is the roundness: outer minus inner radius of the concentric
+        circles through the extreme points.
+
+    Examples
+    --------
+    >>> import gmpc
+    >>> fit = gmpc.fit_circle([[1, 0], [0, 1], [-1, 0], [0, -1]])
+    >>> round(fit.radius, 12), fit.center.round(12).tolist()
+    (1.0, [0.0, 0.0])
+    """
+    return dispatch("circle", points, method, options)
+
+
+def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) -> SphereFit:
+    """Fit a sphere to 3-D points (n >= 4, not coplanar).
+
+    Parameters
+    ----------
+    points : (n, 3) array_like
+        The measured points.
+    method : str
+        ``"least_squares"``.
+    """
+    return dispatch("sphere", points, method, options)
+
+
+def fit_cylinder(points: Any, *, method: str = "least_squares",
+                 **options: Any) -> CylinderFit:
+    """Fit a cylinder to 3-D points (n >= 5).
+
+    Parameters
+    ----------
+    points : (n, 3) array_like
+        The measured points.
+    method : str
+        ``"least_squares"``.
+    axis_hint : array_like, optional
+        A rough axis direction. Without it, each principal direction of the data is
+        tried and the best converged fit is kept.
+    """
+    return dispatch("cylinder", points, method, options)

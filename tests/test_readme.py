@@ -1,0 +1,55 @@
+"""The README's set-up commands are what CI runs, and its examples are true."""
+
+from __future__ import annotations
+
+import doctest
+import re
+import shlex
+
+from ._support import ROOT
+
+
+def _setup_commands() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Set-up", 1)[1]
+    block = re.search(r"```bash\n(.*?)```", section, re.S).group(1)
+    return [ln.strip() for ln in block.splitlines() if ln.strip()]
+
+
+def _ci_variable(name: str) -> str:
+    text = (ROOT / ".ci" / "run").read_text()
+    m = re.search(rf"^{name}=(.*)$", text, re.M)
+    assert m, f".ci/run does not define {name}"
+    return shlex.split(m.group(1))[0]
+
+
+def test_readme_opens_with_exactly_two_setup_commands():
+    text = (ROOT / "README.md").read_text()
+    assert text.index("## Set-up") < text.index("## A short tour")
+    cmds = _setup_commands()
+    assert len(cmds) == 2
+    assert cmds[0].startswith("pip install . && gmpc ")
+    assert cmds[1].startswith('pip install ".[test]" && ')
+
+
+def test_ci_runs_the_readme_commands():
+    main, tests = _setup_commands()
+    assert _ci_variable("MAIN_COMMAND") == main
+    assert _ci_variable("TEST_COMMAND") == tests
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert 'bash -c "$TEST_COMMAND"' in ci
+    assert 'bash -c "$MAIN_COMMAND"' in ci
+    assert "ruff check" in ci
+    assert "python3 -m venv" in ci
+
+
+def test_readme_python_examples():
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks
+    parser = doctest.DocTestParser()
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    for i, block in enumerate(blocks):
+        test = parser.get_doctest(block, {}, f"README block {i}", "README.md", 0)
+        runner.run(test)
+    assert runner.summarize(verbose=False).failed == 0
