@@ -1,0 +1,56 @@
+"""The AVAIL-like part-program interpreter.
+
+Programs written in the language of the thesis's Brown & Sharpe CMM (its Appendices A
+and B) run unchanged on any :class:`~gmpc.machine.Machine`: the simulated CMM, the
+dry-run machine, or an adapter to a real one. The pipeline is
+
+    source -> dialect front end (AVAIL) -> statements -> binder (registry, static
+    checks) -> flat instruction list -> executor -> Machine
+
+The front end and the registry are per dialect, so a DMIS subset can be added as a
+second front end that produces the same statements. See ``docs/avail.md``.
+
+Examples
+--------
+>>> from gmpc.interpreter import parse, run_program
+>>> from gmpc.machine import DryRunMachine
+>>> prog = parse('''
+... A.SC2 = CALCULATION/COPY; 2
+... PRINT_OPTION/AXES; D
+... B.SC2 = CALCULATION/POWEROF; A.SC2,10
+... ''')
+>>> run_program(prog, DryRunMachine()).values("B")
+[1024.0]
+"""
+
+from ._binder import Program
+from ._registry import COMMANDS, Command
+from ._run import (
+    DEFAULT_MAX_STEPS,
+    Printed,
+    ProgramResult,
+    RunTable,
+    check,
+    load_program,
+    parse,
+    read_source,
+    run_program,
+)
+from ._source import Diagnostic, render_diagnostics
+
+__all__ = [
+    "parse",
+    "check",
+    "load_program",
+    "read_source",
+    "run_program",
+    "Program",
+    "ProgramResult",
+    "Printed",
+    "RunTable",
+    "Diagnostic",
+    "render_diagnostics",
+    "COMMANDS",
+    "Command",
+    "DEFAULT_MAX_STEPS",
+]

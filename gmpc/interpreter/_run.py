@@ -1,0 +1,382 @@
+"""The public entry points: parse, check, load and run programs; the run's result."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import numbers
+import os
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from .._results import Result, result
+from .._validation import check_int, check_option
+from ..errors import InvalidInputError, ProgramRuntimeError, ProgramSyntaxError
+from ..machine import Machine
+from ._avail import parse_avail
+from ._binder import Program, bind
+from ._elements import Buffer, Circle, Distance, Form, Line, Plane, Point
+from ._executor import VM
+from ._registry import DERIVED_SLOTS
+from ._source import Diagnostic, SourceFile
+
+__all__ = ["parse", "check", "load_program", "run_program", "ProgramResult", "Printed",
+           "RunTable", "DIALECTS", "DEFAULT_MAX_STEPS"]
+
+DIALECTS = {"avail": parse_avail}
+DEFAULT_MAX_STEPS = 100_000
+
+
+def _front_end(text: str, path: str | None, dialect: str):
+    if not isinstance(text, str):
+        raise InvalidInputError(f"text must be the program's source as a str, got "
+                                f"{type(text).__name__}.")
+    name = check_option(dialect, name="dialect", choices=tuple(DIALECTS))
+    source = SourceFile(text, path)
+    statements, diags = DIALECTS[name](source)
+    code, more, info = bind(source, statements)
+    diags = sorted(diags + more, key=lambda d: (d.line, d.column))
+    return source, statements, code, diags, info, name
+
+
+def check(text: str, *, path: str | None = None, dialect: str = "avail"
+          ) -> tuple[Diagnostic, ...]:
+    """Parse and bind a program without running it; return every diagnostic.
+
+    Parameters
+    ----------
+    text : str
+        The program's source.
+    path : str, optional
+        The file name shown in diagnostics.
+    dialect : str
+        ``"avail"``.
+
+    Returns
+    -------
+    tuple of Diagnostic
+        Errors and warnings in source order; empty for a clean program.
+    """
+    return tuple(_front_end(text, path, dialect)[3])
+
+
+def parse(text: str, *, path: str | None = None, dialect: str = "avail") -> Program:
+    """Parse, check and lower a program.
+
+    Raises
+    ------
+    ProgramSyntaxError
+        For the first error; its ``diagnostics`` attribute holds all of them.
+    """
+    source, statements, code, diags, info, name = _front_end(text, path, dialect)
+    errors = [d for d in diags if d.severity == "error"]
+    if errors:
+        err = errors[0].to_error()
+        if len(errors) > 1:
+            more = len(errors) - 1
+            err = ProgramSyntaxError(
+                f"{errors[0].message} (and {more} more error{'s' if more > 1 else ''})",
+                line=err.line, column=err.column, source_line=err.source_line,
+                path=err.path, code=err.code)
+        err.diagnostics = tuple(errors)  # type: ignore[attr-defined]
+        raise err
+    return Program(source, statements, code, tuple(diags), info["prompts"],
+                   info["main_loop_line"], name)
+
+
+def read_source(path: str | os.PathLike[str]) -> str:
+    """The text of a program file, with a one-sentence error naming the file."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InvalidInputError(f"{p}: no such program file.") from None
+    except IsADirectoryError:
+        raise InvalidInputError(f"{p}: is a directory, not a program file.") from None
+    except UnicodeDecodeError:
+        raise InvalidInputError(f"{p}: is not a UTF-8 text file.") from None
+
+
+def load_program(path: str | os.PathLike[str], *, dialect: str = "avail") -> Program:
+    """Read and :func:`parse` a program file."""
+    return parse(read_source(path), path=str(path), dialect=dialect)
+
+
+@result
+class Printed(Result):
+    """One element printed while PRINT_OPTION/AXES was not empty.
+
+    Attributes
+    ----------
+    line : int
+        The statement that printed it.
+    name : str
+        The element, with its index (``P[3]``).
+    kind : str
+        ``POINT``, ``DISTANCE``, ...
+    values : dict
+        Axis letter -> value, in program units (angles in degrees), in axis order.
+    row : int or None
+        Its ``--table`` row, or None when it was printed in a loop other than the main
+        loop.
+    """
+
+    line: int
+    name: str
+    kind: str
+    values: dict
+    row: int | None = None
+
+
+@result
+class RunTable(Result):
+    """The ``--table`` view of a run: one row per iteration of the main loop.
+
+    Attributes
+    ----------
+    columns : tuple of str
+        ``NAME`` for a name printed with one axis, ``NAME.AXIS`` otherwise; a second
+        print of a name in the same row gets ``NAME(2)``.
+    rows : tuple of dict
+        Column -> value; a missing cell is absent.
+    excluded : int
+        Printed values that are not in the table (printed inside other loops).
+    note : str or None
+        Says what was left out, when anything was.
+    """
+
+    columns: tuple[str, ...]
+    rows: tuple[dict, ...]
+    excluded: int = 0
+    note: str | None = None
+
+    def to_csv(self) -> str:
+        """The table as CSV text (full float precision, empty cells for missing)."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(self.columns)
+        for row in self.rows:
+            w.writerow([repr(row[c]) if c in row else "" for c in self.columns])
+        return buf.getvalue()
+
+
+@result
+class ProgramResult(Result):
+    """What a program run produced.
+
+    Attributes
+    ----------
+    program : str
+        The program file (or ``<program>``).
+    complete : bool
+        False for a run that stopped on an error (attached to the error as
+        ``partial``); never mistake such a result for a finished inspection.
+    steps : int
+        Statements executed plus hits taken.
+    units : str
+        The program's units at the end, ``"inch"`` or ``"mm"``.
+    printed : tuple of Printed
+        Every printed element, in order.
+    elements : dict
+        Every named element at the end, read in the final alignment.
+    report : tuple of str
+        The report (printer output), line by line.
+    messages : tuple of str
+        The operator messages.
+    notes : tuple of str
+        Warnings about the run (unused answers, values left out of the table).
+    error : dict or None
+        For an incomplete run: code, message, line, column.
+    main_loop_line : int or None
+        The LOOP/TIMES whose iterations are the table's rows.
+    """
+
+    program: str
+    complete: bool
+    steps: int
+    units: str
+    printed: tuple[Printed, ...]
+    elements: dict
+    report: tuple[str, ...]
+    messages: tuple[str, ...]
+    notes: tuple[str, ...] = ()
+    error: dict | None = None
+    main_loop_line: int | None = None
+
+    def values(self, name: str, axis: str | None = None) -> list[float]:
+        """Every printed value of `name` (on `axis`, required when it has several)."""
+        out = []
+        for p in self.printed:
+            if p.name == name:
+                if axis is None:
+                    if len(p.values) != 1:
+                        raise InvalidInputError(
+                            f"{name} is printed with axes {''.join(p.values)}; give axis=.")
+                    out.append(next(iter(p.values.values())))
+                elif axis.upper() in p.values:
+                    out.append(p.values[axis.upper()])
+        return out
+
+    def table(self) -> RunTable:
+        """One row per main-loop iteration (the rows of the thesis's Table 4.1)."""
+        axes: dict[str, list[str]] = {}
+        excluded = []
+        for p in self.printed:
+            if p.row is None:
+                excluded.append(p)
+                continue
+            seen = axes.setdefault(p.name, [])
+            for ax in p.values:
+                if ax not in seen:
+                    seen.append(ax)
+        columns: list[str] = []
+        rows: dict[int, dict] = {}
+        counts: dict[tuple[int, str], int] = {}
+        for p in self.printed:
+            if p.row is None:
+                continue
+            k = counts[(p.row, p.name)] = counts.get((p.row, p.name), 0) + 1
+            suffix = f"({k})" if k > 1 else ""
+            row = rows.setdefault(p.row, {})
+            for ax, v in p.values.items():
+                col = p.name if len(axes[p.name]) == 1 else f"{p.name}.{ax}"
+                col += suffix
+                if col not in columns:
+                    columns.append(col)
+                row[col] = v
+        note = None
+        if excluded:
+            n = sum(len(p.values) for p in excluded)
+            lines = sorted({p.line for p in excluded})
+            where = f"line {lines[0]}" if len(lines) == 1 else f"lines {lines[0]}-{lines[-1]}"
+            note = (f"{n} values printed inside loops other than the main loop "
+                    f"({where}) are not in the table; they are in the report and --json.")
+        return RunTable(columns=tuple(columns), rows=tuple(rows[k] for k in sorted(rows)),
+                        excluded=sum(len(p.values) for p in excluded), note=note)
+
+
+def _element_dict(vm: VM, name: str, el) -> dict[str, Any]:
+    a = vm.align
+    k = vm.k
+    out: dict[str, Any] = {"type": el.kind}
+    values: dict[str, float] = {}
+
+    def put(prefix: str, vec) -> None:
+        for letter, v in zip(prefix, vec, strict=True):
+            values[letter] = float(v)
+
+    if isinstance(el, Point | Line | Plane | Circle | Distance):
+        put("XYZ", vm.position(el) / k)
+    if isinstance(el, Point) and el.dir is not None:
+        put("IJK", a.dir_to_part(el.dir))
+    if isinstance(el, Line):
+        put("IJK", a.dir_to_part(el.direction))
+    if isinstance(el, Plane | Circle):
+        put("IJK", a.dir_to_part(el.normal))
+    for slot in DERIVED_SLOTS.get(el.kind, {}):
+        values[slot] = vm.derived(el, slot)
+    values.update(el.slots)
+    out["values"] = values
+    if isinstance(el, Form):
+        out["criterion"] = el.criterion
+        out["feature"] = el.feature
+    fit = getattr(el, "fit", None)
+    hits = getattr(el, "hits", None)
+    if hits is not None:
+        out["hits"] = len(hits)
+    if fit is not None and not isinstance(el, Form):
+        out["form_error"] = float(fit.form_error) / k
+    if isinstance(el, Buffer):
+        out["points"] = [(a.to_part(p) / k).tolist() for p in el.hits.points]
+    return out
+
+
+def _result(vm: VM, *, complete: bool, error: ProgramRuntimeError | None) -> ProgramResult:
+    notes = []
+    unused = sorted(set(vm.answers) - vm.used_answers)
+    if unused and complete:
+        notes.append(f"answers never asked for: {', '.join(unused)}.")
+    printed = tuple(Printed(line=p["line"], name=p["name"], kind=p["kind"],
+                            values=p["values"], row=p["row"]) for p in vm.printed)
+    elements = {name: _element_dict(vm, name, el) for name, el in vm.env.items()}
+    err = None
+    if error is not None:
+        err = {"code": error.code, "message": error.message, "line": error.line,
+               "column": error.column}
+    res = ProgramResult(program=vm.program.source.name, complete=complete, steps=vm.steps,
+                        units=vm.units, printed=printed, elements=elements,
+                        report=tuple(vm.report), messages=tuple(vm.messages),
+                        notes=tuple(notes), error=err, main_loop_line=vm.program.main_loop_line)
+    tnote = res.table().note if printed else None
+    if tnote:
+        object.__setattr__(res, "notes", res.notes + (tnote,))
+    return res
+
+
+def run_program(program: Program, machine: Machine, *,
+                answers: Mapping[str, float] | None = None,
+                ask: Callable[[str, str], float] | None = None,
+                max_steps: int = DEFAULT_MAX_STEPS,
+                trace: Callable[[dict], None] | None = None,
+                on_print: Callable[[str], None] | None = None,
+                on_message: Callable[[str], None] | None = None) -> ProgramResult:
+    """Run a program on a machine.
+
+    Parameters
+    ----------
+    program : Program
+        From :func:`parse` or :func:`load_program`.
+    machine : Machine
+        Any object with the :class:`~gmpc.machine.Machine` methods: the simulated CMM,
+        :class:`~gmpc.machine.DryRunMachine`, or an adapter to a real one.
+    answers : mapping of str to float, optional
+        TEXT/PROMPT answers keyed by the receiving ``NAME.SLOT`` (``"WID.SC2"``).
+    ask : callable, optional
+        ``ask(name, text) -> float`` for prompts without a scripted answer. Without
+        it such a prompt stops the run with an error that names it.
+    max_steps : int
+        The most statements (and hits) a run may execute.
+    trace : callable, optional
+        Receives one dict per event: ``stmt``, ``assign``, ``define``, ``move``,
+        ``hit``, ``prompt``, ``print``, ``align``, ``jump``, ...
+    on_print, on_message : callable, optional
+        Receive each report line and each operator message as it is produced.
+
+    Returns
+    -------
+    ProgramResult
+
+    Raises
+    ------
+    ProgramRuntimeError
+        With the line of the failing statement; ``partial`` holds the incomplete
+        :class:`ProgramResult`.
+    """
+    if not isinstance(program, Program):
+        raise InvalidInputError(f"program must be a Program from parse() or "
+                                f"load_program(), got {type(program).__name__}.")
+    if not isinstance(machine, Machine):
+        raise InvalidInputError(f"machine must implement the Machine protocol (units, "
+                                f"move_to, probe, manual_hits, select_tool, position), got "
+                                f"{type(machine).__name__}.")
+    steps = check_int(max_steps, name="max_steps", minimum=1)
+    clean: dict[str, float] = {}
+    for key, value in (answers or {}).items():
+        if not isinstance(key, str):
+            raise InvalidInputError(f"answers keys must be names such as 'WID.SC2', got "
+                                    f"{key!r}.")
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not \
+                math.isfinite(float(value)):
+            raise InvalidInputError(f"answers[{key!r}] must be a finite number, got "
+                                    f"{value!r}.")
+        clean[key] = float(value)
+    vm = VM(program, machine, answers=clean, ask=ask, max_steps=steps, trace=trace,
+            on_print=on_print, on_message=on_message)
+    try:
+        vm.run()
+    except ProgramRuntimeError as err:
+        err.partial = _result(vm, complete=False, error=err)  # type: ignore[attr-defined]
+        raise
+    return _result(vm, complete=True, error=None)

@@ -1,0 +1,120 @@
+"""Dialect-neutral syntax: what every front end produces and the binder consumes.
+
+A front end (AVAIL today, a DMIS subset later) turns text into a list of
+:class:`Statement` nodes. A statement is ``[target =] MAJOR/MINOR; args``; the binder
+looks the command up in the registry and decides what each argument means, so the
+grammar stays tiny and knows no command.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ._source import Span
+
+__all__ = ["Ref", "Num", "Neg", "Text", "Arg", "Statement", "LOOP_INDEX"]
+
+# Marker for ``NAME[]``: the index is the counter of the innermost loop.
+LOOP_INDEX = -1
+
+
+@dataclass(frozen=True, slots=True)
+class Ref:
+    """A word with an optional index and field: ``TOP``, ``EL[]``, ``WID.SC2``, ``P[].X``.
+
+    Attributes
+    ----------
+    base : str
+        The word, upper-cased.
+    index : int or None
+        None for a plain name, :data:`LOOP_INDEX` for ``[]``, else the literal index.
+    field : str or None
+        The slot or component after the dot, upper-cased.
+    span : Span
+        The whole reference.
+    """
+
+    base: str
+    index: int | None
+    field: str | None
+    span: Span
+
+    @property
+    def is_word(self) -> bool:
+        """A bare word: a name, a keyword or a label."""
+        return self.index is None and self.field is None
+
+    def text(self) -> str:
+        """The reference as written (canonical case)."""
+        out = self.base
+        if self.index is not None:
+            out += "[]" if self.index == LOOP_INDEX else f"[{self.index}]"
+        if self.field is not None:
+            out += "." + self.field
+        return out
+
+
+@dataclass(frozen=True, slots=True)
+class Num:
+    """A numeric literal."""
+
+    value: float
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Neg:
+    """Unary minus on a number or a reference."""
+
+    operand: Num | Ref
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Text:
+    """Free text in braces (it may span lines)."""
+
+    value: str
+    span: Span
+
+
+Arg = Ref | Num | Neg | Text
+
+
+@dataclass(frozen=True, slots=True)
+class Statement:
+    """One statement.
+
+    Attributes
+    ----------
+    target : Ref or None
+        What is left of ``=``.
+    major, minor : str
+        The command words, upper-cased (`minor` may be ``""``).
+    args : tuple
+        The arguments; an empty position (``LOOP/TIMES; 60,,``) is None.
+    span : Span
+        The first line of the statement, from its first character to the end of the line.
+    command_span : Span
+        ``MAJOR/MINOR``.
+    last_line : int
+        The last line it occupies (text in braces may span lines).
+    """
+
+    target: Ref | None
+    major: str
+    minor: str
+    args: tuple[Arg | None, ...]
+    span: Span
+    command_span: Span
+    last_line: int
+
+    @property
+    def command(self) -> str:
+        """``MAJOR/MINOR``."""
+        return f"{self.major}/{self.minor}"
+
+    @property
+    def line(self) -> int:
+        """The first line."""
+        return self.span.line
