@@ -15,6 +15,8 @@ __all__ = ["main", "cli"]
 
 _COMMANDS: dict[str, tuple[str, str]] = {
     "fit": ("gmpc.cli._fit", "fit"),
+    "run": ("gmpc.cli._run", "run"),
+    "check": ("gmpc.cli._run", "check"),
 }
 
 

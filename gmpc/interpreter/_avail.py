@@ -57,17 +57,17 @@ class _ParseError(Exception):
         self.end = end
 
 
-def _describe(tok: tuple | None) -> str:
-    if tok is None:
-        return "the end of the statement"
+def _describe(tok: tuple) -> str:
     kind, value = tok[_KIND], tok[_VALUE]
-    if kind == "PUNCT":
-        return f"'{value}'"
+    if kind == "END":
+        return "the end of the statement"
     if kind == "NUMBER":
         return f"the number {value}"
     if kind == "TEXT":
         return "text in braces"
-    return value
+    if kind in ("WORD", "DWORD", "BAD", "MALFORMED"):
+        return value
+    return f"'{value}'"
 
 
 def _text_value(raw: str) -> str:
@@ -81,170 +81,155 @@ def _text_value(raw: str) -> str:
     return "\n".join(ln.rstrip() for ln in lines)
 
 
-class _Parser:
-    __slots__ = ("toks", "i", "n", "source")
+def _fail(message: str, tok: tuple, code: str = "E0004") -> None:
+    kind = tok[_KIND]
+    if kind == "BAD":
+        ch = tok[_VALUE]
+        hint = ""
+        if ch == "!":
+            hint = "; a comment must start its own line"
+        elif ch == "}":
+            hint = "; there is no '{' for it to close"
+        elif ch in "*+()":
+            hint = "; arithmetic is written with CALCULATION/ statements"
+        message, code = f"unexpected character {ch!r}{hint}", "E0001"
+    elif kind == "MALFORMED":
+        message, code = f"malformed number {tok[_VALUE]!r}", "E0002"
+    raise _ParseError(code, message, tok[_LINE], tok[_COL], tok[_END])
 
-    def __init__(self, toks: list[tuple], source: SourceFile) -> None:
-        self.source = source
-        self.toks = toks
-        self.i = 0
-        self.n = len(toks)
 
-    def peek(self) -> tuple | None:
-        return self.toks[self.i] if self.i < self.n else None
+def _span(tok: tuple) -> Span:
+    return Span(tok[_LINE], tok[_COL], tok[_END])
 
-    def fail(self, message: str, tok: tuple | None = None, code: str = "E0004") -> None:
-        tok = tok if tok is not None else self.peek()
-        if tok is None:
-            last = self.toks[-1]
-            raise _ParseError(code, message, last[_LINE], last[_END], last[_END] + 1)
-        if tok[_KIND] == "BAD":
-            ch = tok[_VALUE]
-            hint = ""
-            if ch == "!":
-                hint = "; a comment must start its own line"
-            elif ch == "}":
-                hint = "; there is no '{' for it to close"
-            elif ch in "*+()":
-                hint = "; arithmetic is written with CALCULATION/ statements"
-            raise _ParseError("E0001", f"unexpected character {ch!r}{hint}",
-                              tok[_LINE], tok[_COL], tok[_END])
-        if tok[_KIND] == "MALFORMED":
-            raise _ParseError("E0002", f"malformed number {tok[_VALUE]!r}",
-                              tok[_LINE], tok[_COL], tok[_END])
-        raise _ParseError(code, message, tok[_LINE], tok[_COL], tok[_END])
 
-    def expect_punct(self, ch: str, after: str) -> tuple:
-        tok = self.peek()
-        if tok is None or tok[_KIND] != "PUNCT" or tok[_VALUE] != ch:
-            self.fail(f"expected '{ch}' after {after}, found {_describe(tok)}")
-        self.i += 1
-        return tok
+# The parser works on one statement's tokens, which end with an END token, so it never
+# needs a bounds check. Punctuation tokens have the character itself as their kind.
 
-    def is_punct(self, ch: str) -> bool:
-        tok = self.peek()
-        return tok is not None and tok[_KIND] == "PUNCT" and tok[_VALUE] == ch
-
-    def ref(self) -> Ref:
-        first = self.toks[self.i]
-        self.i += 1
-        last = first
-        index = None
-        field = None
-        if self.is_punct("["):
-            self.i += 1
-            tok = self.peek()
-            if tok is not None and tok[_KIND] == "NUMBER":
-                value = float(tok[_VALUE])
-                if not value.is_integer() or value < 1:
-                    self.fail(f"an array index must be a positive whole number, got "
-                              f"{tok[_VALUE]}", tok)
-                index = int(value)
-                self.i += 1
-            else:
-                index = LOOP_INDEX
-            last = self.expect_punct("]", f"{first[_VALUE]}[")
-        if self.is_punct("."):
-            self.i += 1
-            tok = self.peek()
-            if tok is None or tok[_KIND] != "WORD":
-                self.fail(f"expected a slot or component such as SC1 or X after "
-                          f"'{first[_VALUE]}.', found {_describe(tok)}", tok)
-            field = tok[_VALUE].upper()
-            last = tok
-            self.i += 1
-        return Ref(first[_VALUE].upper(), index, field,
-                   Span(first[_LINE], first[_COL], last[_END]))
-
-    def operand(self, minus: tuple | None) -> Arg:
-        tok = self.peek()
-        kind = tok[_KIND] if tok is not None else None
-        if kind == "NUMBER":
-            self.i += 1
-            node: Arg = Num(float(tok[_VALUE]), Span(tok[_LINE], tok[_COL], tok[_END]))
-        elif kind == "WORD":
-            node = self.ref()
-        elif kind == "DWORD" and minus is None:
-            self.i += 1
-            return Ref(tok[_VALUE].upper(), None, None, Span(tok[_LINE], tok[_COL], tok[_END]))
-        elif kind == "TEXT" and minus is None:
-            self.i += 1
-            return Text(_text_value(tok[_VALUE]), Span(tok[_LINE], tok[_COL], tok[_END]))
+def _ref(toks: list[tuple], i: int) -> tuple[Ref, int]:
+    first = toks[i]
+    i += 1
+    last = first
+    index = None
+    field = None
+    tok = toks[i]
+    if tok[_KIND] == "[":
+        i += 1
+        tok = toks[i]
+        if tok[_KIND] == "NUMBER":
+            value = float(tok[_VALUE])
+            if not value.is_integer() or value < 1:
+                _fail(f"an array index must be a positive whole number, got {tok[_VALUE]}",
+                      tok)
+            index = int(value)
+            i += 1
+            tok = toks[i]
         else:
-            what = "a number or a name after '-'" if minus else "an argument"
-            self.fail(f"expected {what}, found {_describe(tok)}", tok)
-        if minus is not None:
-            return Neg(node, Span(minus[_LINE], minus[_COL], node.span.end_column))
-        return node
+            index = LOOP_INDEX
+        if tok[_KIND] != "]":
+            _fail(f"expected ']' after {first[_VALUE]}[, found {_describe(tok)}", tok)
+        last = tok
+        i += 1
+        tok = toks[i]
+    if tok[_KIND] == ".":
+        i += 1
+        tok = toks[i]
+        if tok[_KIND] != "WORD":
+            _fail(f"expected a slot or component such as SC1 or X after "
+                  f"'{first[_VALUE]}.', found {_describe(tok)}", tok)
+        field = tok[_VALUE]
+        last = tok
+        i += 1
+    return Ref(first[_VALUE], index, field, Span(first[_LINE], first[_COL], last[_END])), i
 
-    def args(self) -> tuple[Arg | None, ...]:
-        out: list[Arg | None] = []
-        expect_arg = True
-        while self.i < self.n:
-            tok = self.toks[self.i]
-            if tok[_KIND] == "PUNCT" and tok[_VALUE] == ",":
-                if expect_arg:
-                    out.append(None)
-                expect_arg = True
-                self.i += 1
-                continue
-            if not expect_arg:
-                prev = self.toks[self.i - 1]
-                hint = ""
-                if tok[_KIND] == "WORD" and prev[_KIND] == "WORD":
-                    hint = "; a name cannot contain a space"
-                self.fail(f"expected ',' between arguments, found {_describe(tok)}{hint}",
-                          tok)
-            minus = None
-            if tok[_KIND] == "PUNCT" and tok[_VALUE] == "-":
-                minus = tok
-                self.i += 1
-            out.append(self.operand(minus))
-            expect_arg = False
-        if expect_arg and out:
-            out.append(None)
-        return tuple(out)
 
-    def statement(self) -> Statement:
-        first = self.toks[0]
-        if first[_KIND] != "WORD":
-            self.fail("a statement must start with a name or a command word, found "
-                      f"{_describe(first)}", first)
-        target = None
-        nxt = self.toks[1] if self.n > 1 else None
-        if nxt is not None and nxt[_KIND] == "PUNCT" and nxt[_VALUE] in "=.[":
-            target = self.ref()
-            self.expect_punct("=", target.text())
-        tok = self.peek()
-        if tok is None or tok[_KIND] != "WORD":
-            self.fail(f"expected a command such as CALCULATION/COPY after '=', found "
-                      f"{_describe(tok)}", tok)
-        major = tok[_VALUE].upper()
-        self.i += 1
-        nxt = self.peek()
-        if nxt is None or nxt[_KIND] != "PUNCT" or nxt[_VALUE] != "/":
-            if target is None and (nxt is None or nxt[_KIND] in ("WORD", "DWORD", "NUMBER")):
-                self.fail(f"expected '/' or '=' after {major}, found {_describe(nxt)}", nxt)
-            self.fail(f"expected '/' after the command word {major}, found {_describe(nxt)}",
-                      nxt)
-        self.i += 1
-        minor = ""
-        end_tok = nxt
-        mt = self.peek()
-        if mt is not None and mt[_KIND] in ("WORD", "DWORD"):
-            minor = mt[_VALUE].upper()
-            end_tok = mt
-            self.i += 1
-        self.expect_punct(";", f"{major}/{minor}")
-        args = self.args()
-        last_line = self.toks[-1][_LINE]
-        end = max(len(self.source.line_text(first[_LINE])) + 1, first[_COL] + 1)
-        return Statement(
-            target, major, minor, args,
-            Span(first[_LINE], first[_COL], end),
-            Span(tok[_LINE], tok[_COL], end_tok[_END]),
-            last_line,
-        )
+def _operand(toks: list[tuple], i: int, minus: tuple | None) -> tuple[Arg, int]:
+    tok = toks[i]
+    kind = tok[_KIND]
+    if kind == "NUMBER":
+        node: Arg = Num(float(tok[_VALUE]), _span(tok))
+        i += 1
+    elif kind == "WORD":
+        node, i = _ref(toks, i)
+    elif kind == "DWORD" and minus is None:
+        return Ref(tok[_VALUE], None, None, _span(tok)), i + 1
+    elif kind == "TEXT" and minus is None:
+        return Text(_text_value(tok[_VALUE]), _span(tok)), i + 1
+    else:
+        what = "a number or a name after '-'" if minus else "an argument"
+        _fail(f"expected {what}, found {_describe(tok)}", tok)
+    if minus is not None:
+        return Neg(node, Span(minus[_LINE], minus[_COL], node.span.end_column)), i
+    return node, i
+
+
+def _args(toks: list[tuple], i: int) -> tuple[Arg | None, ...]:
+    out: list[Arg | None] = []
+    expect_arg = True
+    while True:
+        tok = toks[i]
+        kind = tok[_KIND]
+        if kind == "END":
+            break
+        if kind == ",":
+            if expect_arg:
+                out.append(None)
+            expect_arg = True
+            i += 1
+            continue
+        if not expect_arg:
+            hint = ""
+            if kind == "WORD" and toks[i - 1][_KIND] == "WORD":
+                hint = "; a name cannot contain a space"
+            _fail(f"expected ',' between arguments, found {_describe(tok)}{hint}", tok)
+        minus = None
+        if kind == "-":
+            minus = tok
+            i += 1
+        arg, i = _operand(toks, i, minus)
+        out.append(arg)
+        expect_arg = False
+    if expect_arg and out:
+        out.append(None)
+    return tuple(out)
+
+
+def _statement(toks: list[tuple], source: SourceFile) -> Statement:
+    first = toks[0]
+    if first[_KIND] != "WORD":
+        _fail("a statement must start with a name or a command word, found "
+              f"{_describe(first)}", first)
+    target = None
+    i = 0
+    if toks[1][_KIND] in ("=", ".", "["):
+        target, i = _ref(toks, 0)
+        if toks[i][_KIND] != "=":
+            _fail(f"expected '=' after {target.text()}, found {_describe(toks[i])}", toks[i])
+        i += 1
+    tok = toks[i]
+    if tok[_KIND] != "WORD":
+        _fail(f"expected a command such as CALCULATION/COPY after '=', found "
+              f"{_describe(tok)}", tok)
+    major = tok[_VALUE]
+    nxt = toks[i + 1]
+    if nxt[_KIND] != "/":
+        if target is None and nxt[_KIND] in ("WORD", "DWORD", "NUMBER", "END"):
+            _fail(f"expected '/' or '=' after {major}, found {_describe(nxt)}", nxt)
+        _fail(f"expected '/' after the command word {major}, found {_describe(nxt)}", nxt)
+    i += 2
+    minor = ""
+    end_tok = nxt
+    mt = toks[i]
+    if mt[_KIND] == "WORD" or mt[_KIND] == "DWORD":
+        minor = mt[_VALUE]
+        end_tok = mt
+        i += 1
+    if toks[i][_KIND] != ";":
+        _fail(f"expected ';' after {major}/{minor}, found {_describe(toks[i])}", toks[i])
+    args = _args(toks, i + 1)
+    line = first[_LINE]
+    end = max(len(source.line_text(line)) + 1, first[_COL] + 1)
+    return Statement(target, major, minor, args, Span(line, first[_COL], end),
+                     Span(tok[_LINE], tok[_COL], end_tok[_END]), toks[-1][_LINE])
 
 
 def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
@@ -261,8 +246,10 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
     line_start = 0
 
     def flush() -> None:
+        last = toks[-1]
+        toks.append(("END", "", last[_LINE], last[_END], last[_END] + 1))
         try:
-            stmt = _Parser(toks, source).statement()
+            stmt = _statement(toks, source)
         except _ParseError as exc:
             diagnostics.append(Diagnostic(
                 "error", exc.code, exc.message, Span(exc.line, exc.col, exc.end),
@@ -281,8 +268,8 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
             line += 1
             line_start = m.end()
             continue
-        start = m.start()
-        value = m.group()
+        start, stop = m.span()
+        value = text[start:stop]
         col = start - line_start + 1
         if kind == "TEXT":
             nl = value.count("\n")
@@ -298,7 +285,11 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
                 Span(line, col, col + 1), source.line_text(line), source.path))
             toks = []
             break
-        toks.append((kind, value, line, col, col + len(value)))
+        if kind == "PUNCT":
+            kind = value
+        elif kind == "WORD" or kind == "DWORD":
+            value = value.upper()
+        toks.append((kind, value, line, col, col + stop - start))
     if toks:
         flush()
     return statements, diagnostics

@@ -108,6 +108,7 @@ class _Binder:
         self.prompts: list[str] = []
         self.main_loop: int | None = None
         self.loop_end: dict[int, int] = {}
+        self.loop_start: dict[int, int] = {}
 
     # --- diagnostics ---------------------------------------------------------------------
 
@@ -360,6 +361,7 @@ class _Binder:
                     _, j, _ = stack.pop()
                     loop_ids.pop()
                     self.loop_end[j] = i
+                    self.loop_start[i] = j
         for what, j, _ in stack:
             st = self.statements[j]
             if what == "loop":
@@ -372,8 +374,8 @@ class _Binder:
 
     # --- pass 2: names, slots, labels, jumps ----------------------------------------------
 
-    def defined(self) -> set[str]:
-        return set(self.element_kinds) | set(self.slot_targets)
+    def defined(self, base: str) -> bool:
+        return base in self.element_kinds or base in self.slot_targets
 
     def check_name(self, ref: Ref, ctx: _Ctx, *, kinds: tuple[str, ...] = (),
                    what: str = "", allow_buffer: bool = False) -> None:
@@ -395,9 +397,9 @@ class _Binder:
                 self.error("E0206", f"LOOP.{ref.field} is read outside any LOOP/TIMES",
                            ref.span)
             return
-        known = self.defined()
-        if base not in known:
-            hint = did_you_mean(base, known | set(BUILTINS))
+        if not self.defined(base):
+            known = set(self.element_kinds) | set(self.slot_targets) | set(BUILTINS)
+            hint = did_you_mean(base, known)
             self.error("E0201", f"undefined name {base}{hint}", ref.span)
             return
         shapes = self.indexed.get(base, set())
@@ -595,7 +597,7 @@ class _Binder:
         return code
 
     def ctx_loop_start(self, end: int) -> int:
-        return next(j for j, e in self.loop_end.items() if e == end)
+        return self.loop_start[end]
 
 
 def _count(specs) -> str:

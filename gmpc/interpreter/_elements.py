@@ -220,6 +220,13 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / math.sqrt(float(v @ v))
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product of two 3-vectors (np.cross costs ten times more at this size)."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def plane_basis(normal: np.ndarray, x_hint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Orthonormal (u, v) spanning the plane, with u as close to `x_hint` as possible."""
     u = x_hint - (x_hint @ normal) * normal
@@ -227,7 +234,7 @@ def plane_basis(normal: np.ndarray, x_hint: np.ndarray) -> tuple[np.ndarray, np.
         alt = np.array([0.0, 1.0, 0.0]) if abs(normal[1]) < 0.9 else np.array([1.0, 0, 0])
         u = alt - (alt @ normal) * normal
     u = _unit(u)
-    return u, np.cross(normal, u)
+    return u, cross(normal, u)
 
 
 def _orient(normal: np.ndarray, hits: HitSet) -> np.ndarray:

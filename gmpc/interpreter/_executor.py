@@ -32,6 +32,7 @@ from ._elements import (
     Point,
     Variable,
     angle_between_elements,
+    cross,
     distance_2d,
     fit_circle_in_plane,
     fit_line_in_plane,
@@ -217,7 +218,7 @@ class VM:
         if self.steps > self.max_steps:
             self.step_limit()
 
-    def error(self, code: str, message: str, span: Span | None) -> ProgramRuntimeError:
+    def error(self, code: str, message: str, span: Span | None = None) -> ProgramRuntimeError:
         """A ProgramRuntimeError located at `span` (default: the current statement)."""
         src = self.program.source
         ins = self.ins
@@ -949,7 +950,7 @@ def h_align_part(vm: VM, ins: Instruction) -> None:
         raise Fail("E0408", "the secondary line is perpendicular to the primary plane, so "
                             "it cannot give the x axis.")
     x = x / nx
-    y = np.cross(z, x)
+    y = cross(z, x)
     rot = np.column_stack([x, y, z])
     p = position_of(datum)
     prev = vm.align.origin

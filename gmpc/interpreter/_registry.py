@@ -13,7 +13,7 @@ element. They are reconstructed from the thesis's two programs (see
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = [
     "ArgSpec",
@@ -91,6 +91,8 @@ class Command:
         The closest DMIS statement.
     extra_values : int
         For commands with a variable tail of values (TEXT/REPORT): how many.
+    name : str
+        ``MAJOR/MINOR``.
     """
 
     major: str
@@ -102,11 +104,10 @@ class Command:
     summary: str = ""
     dmis: str = ""
     extra_values: int = 0
+    name: str = field(init=False, repr=False)
 
-    @property
-    def name(self) -> str:
-        """``MAJOR/MINOR``."""
-        return f"{self.major}/{self.minor}"
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "name", f"{self.major}/{self.minor}")
 
 
 def _v(name: str, *, required: bool = True, default: object = None) -> ArgSpec:

@@ -129,6 +129,10 @@ class Printed(Result):
     values: dict
     row: int | None = None
 
+    def __post_init__(self) -> None:
+        # No array fields: skip the base class's copying (runs print thousands).
+        pass
+
 
 @result
 class RunTable(Result):
@@ -231,7 +235,7 @@ class ProgramResult(Result):
             for ax in p.values:
                 if ax not in seen:
                     seen.append(ax)
-        columns: list[str] = []
+        columns: dict[str, None] = {}
         rows: dict[int, dict] = {}
         counts: dict[tuple[int, str], int] = {}
         for p in self.printed:
@@ -243,18 +247,21 @@ class ProgramResult(Result):
             for ax, v in p.values.items():
                 col = p.name if len(axes[p.name]) == 1 else f"{p.name}.{ax}"
                 col += suffix
-                if col not in columns:
-                    columns.append(col)
+                columns[col] = None
                 row[col] = v
-        note = None
-        if excluded:
-            n = sum(len(p.values) for p in excluded)
-            lines = sorted({p.line for p in excluded})
-            where = f"line {lines[0]}" if len(lines) == 1 else f"lines {lines[0]}-{lines[-1]}"
-            note = (f"{n} values printed inside loops other than the main loop "
-                    f"({where}) are not in the table; they are in the report and --json.")
         return RunTable(columns=tuple(columns), rows=tuple(rows[k] for k in sorted(rows)),
-                        excluded=sum(len(p.values) for p in excluded), note=note)
+                        excluded=sum(len(p.values) for p in excluded),
+                        note=_excluded_note(excluded))
+
+
+def _excluded_note(excluded: list[Printed]) -> str | None:
+    if not excluded:
+        return None
+    n = sum(len(p.values) for p in excluded)
+    lines = sorted({p.line for p in excluded})
+    where = f"line {lines[0]}" if len(lines) == 1 else f"lines {lines[0]}-{lines[-1]}"
+    return (f"{n} values printed inside loops other than the main loop ({where}) are not "
+            "in the table; they are in the report and --json.")
 
 
 def _element_dict(vm: VM, name: str, el) -> dict[str, Any]:
@@ -309,7 +316,7 @@ def _result(vm: VM, *, complete: bool, error: ProgramRuntimeError | None) -> Pro
                         units=vm.units, printed=printed, elements=elements,
                         report=tuple(vm.report), messages=tuple(vm.messages),
                         notes=tuple(notes), error=err, main_loop_line=vm.program.main_loop_line)
-    tnote = res.table().note if printed else None
+    tnote = _excluded_note([p for p in printed if p.row is None])
     if tnote:
         object.__setattr__(res, "notes", res.notes + (tnote,))
     return res

@@ -5,14 +5,14 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from ..errors import ProgramRuntimeError, ProgramSyntaxError
 
 __all__ = ["SourceFile", "Span", "Diagnostic", "did_you_mean", "render_diagnostics"]
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
+class Span(NamedTuple):
     """A region of a source file: 1-based line and column; `end_column` is exclusive."""
 
     line: int

@@ -8,7 +8,7 @@ grammar stays tiny and knows no command.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from ._source import Span
 
@@ -17,9 +17,11 @@ __all__ = ["Ref", "Num", "Neg", "Text", "Arg", "Statement", "LOOP_INDEX"]
 # Marker for ``NAME[]``: the index is the counter of the innermost loop.
 LOOP_INDEX = -1
 
+# The nodes are named tuples: a program of 10 000 statements builds some 50 000 of
+# them, and tuples are several times cheaper to make than frozen dataclasses.
 
-@dataclass(frozen=True, slots=True)
-class Ref:
+
+class Ref(NamedTuple):
     """A word with an optional index and field: ``TOP``, ``EL[]``, ``WID.SC2``, ``P[].X``.
 
     Attributes
@@ -54,24 +56,21 @@ class Ref:
         return out
 
 
-@dataclass(frozen=True, slots=True)
-class Num:
+class Num(NamedTuple):
     """A numeric literal."""
 
     value: float
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Neg:
+class Neg(NamedTuple):
     """Unary minus on a number or a reference."""
 
     operand: Num | Ref
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
-class Text:
+class Text(NamedTuple):
     """Free text in braces (it may span lines)."""
 
     value: str
@@ -81,8 +80,7 @@ class Text:
 Arg = Ref | Num | Neg | Text
 
 
-@dataclass(frozen=True, slots=True)
-class Statement:
+class Statement(NamedTuple):
     """One statement.
 
     Attributes

@@ -1,0 +1,204 @@
+"""``gmpc run`` and ``gmpc check``: run a part program on the simulated CMM, or lint it."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from ._common import dumps, echo_json
+
+
+def _parse_answer(ctx: click.Context, param: click.Parameter, values: tuple[str, ...]
+                  ) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for text in values:
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip():
+            raise click.BadParameter(f"expected NAME=VALUE such as WID.SC2=3.5, got {text!r}.")
+        try:
+            number = float(value)
+        except ValueError:
+            raise click.BadParameter(f"the value of {name.strip()} must be a number, got "
+                                     f"{value!r}.") from None
+        if not math.isfinite(number):
+            raise click.BadParameter(f"the value of {name.strip()} must be finite, got "
+                                     f"{value!r}.")
+        out[name.strip().upper()] = number
+    return out
+
+
+def _render_error(exc: Any) -> str:
+    """A program error with its position and caret, as ``gmpc check`` shows them."""
+    from ..interpreter import Diagnostic
+    from ..interpreter._source import Span
+
+    diags = getattr(exc, "diagnostics", None)
+    if diags:
+        return "\n\n".join(d.render() for d in diags)
+    if exc.line is None:
+        return f"error: {exc}"
+    span = getattr(exc, "span", None) or Span(exc.line, exc.column or 1,
+                                              (exc.column or 1) + 1)
+    d = Diagnostic("error", exc.code or "E0400", exc.message, span, exc.source_line or "",
+                   exc.path)
+    return d.render()
+
+
+def _write(path: str, text: str) -> None:
+    Path(path).write_text(text, encoding="utf-8")
+
+
+def _machine(program: str, part: str | None, seed: int | None, dry_run: bool):
+    """The machine, its answers and a description, from --part, the sidecar or --dry-run."""
+    if dry_run:
+        from ..machine import DryRunMachine
+
+        return DryRunMachine(units="inch"), {}, "the dry-run machine (nominal hits)"
+    path = Path(part) if part else Path(program).with_suffix(".toml")
+    if not path.exists():
+        hint = "" if part else (f"; the program has no sidecar {path.name} beside it, so "
+                                "give --part FILE (or --dry-run)")
+        raise click.ClickException(f"{path}: no such part file{hint}.")
+    try:
+        from ..simulator import load_setup
+    except ImportError:  # pragma: no cover - only before the simulator is installed
+        raise click.ClickException("the simulated CMM (gmpc.simulator) is not available in "
+                                   "this installation; use --dry-run.") from None
+    setup = load_setup(path, seed=seed)
+    where = f"{path}" + (f" (seed {seed})" if seed is not None else "")
+    return setup.machine, dict(setup.answers), where
+
+
+@click.command()
+@click.argument("program", type=click.Path(dir_okay=False))
+@click.option("--part", type=click.Path(dir_okay=False), default=None,
+              help="The part and machine file (TOML); default: PROGRAM's sidecar .toml.")
+@click.option("--answer", "answers", multiple=True, callback=_parse_answer,
+              metavar="NAME=VALUE", help="Answer a TEXT/PROMPT, e.g. WID.SC2=3.5 "
+                                         "(repeatable; overrides the part file).")
+@click.option("--seed", type=int, default=None, help="Seed of the simulated machine.")
+@click.option("--report", "report_path", type=click.Path(dir_okay=False), default=None,
+              help="Write the report here instead of stdout.")
+@click.option("--json", "json_path", type=click.Path(dir_okay=False), default=None,
+              help="Write the printed values and final elements as JSON.")
+@click.option("--table", "table_path", type=click.Path(dir_okay=False), default=None,
+              help="Write one CSV row per main-loop iteration, one column per printed "
+                   "name (for gmpc stats).")
+@click.option("--trace", "trace_path", type=click.Path(dir_okay=False), default=None,
+              help="Write a JSON-lines trace: statements, moves, hits, prompts, ...")
+@click.option("--max-steps", type=click.IntRange(min=1), default=None,
+              help="Stop after this many statements and hits (default 100000).")
+@click.option("--dry-run", is_flag=True,
+              help="Run on the dry-run machine (every hit at its nominal point).")
+def run(program: str, part: str | None, answers: dict[str, float], seed: int | None,
+        report_path: str | None, json_path: str | None, table_path: str | None,
+        trace_path: str | None, max_steps: int | None, dry_run: bool) -> None:
+    """Run the part PROGRAM on the simulated CMM.
+
+    The part, where the simulated operator takes MANUAL hits and the prompt answers
+    come from PROGRAM's sidecar (the same name with .toml) unless --part is given.
+    The report goes to stdout (or --report); operator messages go to stderr. Prompts
+    with no answer are asked on a terminal and are an error otherwise.
+    """
+    from ..errors import ProgramError
+    from ..interpreter import DEFAULT_MAX_STEPS, load_program, run_program
+
+    try:
+        prog = load_program(program)
+    except ProgramError as exc:
+        click.echo(_render_error(exc), err=True)
+        raise click.exceptions.Exit(1) from None
+    machine, script, where = _machine(program, part, seed, dry_run)
+    script.update(answers)
+
+    ask = None
+    if click.get_text_stream("stdin").isatty():
+        def ask(name: str, text: str) -> float:
+            click.echo(text, err=True)
+            return click.prompt(name, type=float, err=True)
+
+    lines: list[str] = []
+
+    def on_print(line: str) -> None:
+        if report_path:
+            lines.append(line)
+        else:
+            click.echo(line)
+
+    trace_file = open(trace_path, "w", encoding="utf-8") if trace_path else None  # noqa: SIM115
+
+    def trace(event: dict) -> None:
+        trace_file.write(dumps_line(event) + "\n")
+
+    on_print(f"=== gmpc run {program} on {where} ===")
+    try:
+        result = run_program(prog, machine, answers=script, ask=ask,
+                             max_steps=max_steps or DEFAULT_MAX_STEPS,
+                             trace=trace if trace_file else None, on_print=on_print,
+                             on_message=lambda m: click.echo(m, err=True))
+    except ProgramError as exc:
+        partial = getattr(exc, "partial", None)
+        on_print(f"=== RUN ABORTED at line {exc.line}: {exc.message} ===")
+        on_print("=== THIS REPORT IS INCOMPLETE ===")
+        if report_path:
+            _write(report_path, "\n".join(lines) + "\n")
+        if json_path and partial is not None:
+            _write(json_path, dumps(partial.to_dict()) + "\n")
+        if table_path:
+            click.echo(f"note: {table_path} was not written because the run did not "
+                       "complete.", err=True)
+        click.echo(_render_error(exc), err=True)
+        raise click.exceptions.Exit(1) from None
+    finally:
+        if trace_file:
+            trace_file.close()
+    on_print(f"=== END OF PROGRAM: complete, {result.steps} steps ===")
+    if report_path:
+        _write(report_path, "\n".join(lines) + "\n")
+    if json_path:
+        _write(json_path, dumps(result.to_dict()) + "\n")
+    if table_path:
+        _write(table_path, result.table().to_csv())
+    for note in result.notes:
+        click.echo(f"note: {note}", err=True)
+
+
+def dumps_line(event: dict) -> str:
+    """One compact JSON line of a trace event."""
+    from .._results import to_jsonable
+
+    return json.dumps(to_jsonable(event), separators=(",", ":"), allow_nan=False)
+
+
+@click.command()
+@click.argument("programs", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--json", "as_json", is_flag=True, help="Print the diagnostics as JSON.")
+def check(programs: tuple[str, ...], as_json: bool) -> None:
+    """Parse and check part PROGRAMS without running them; report every error."""
+    from ..interpreter import check as check_program
+    from ..interpreter import read_source
+
+    out: dict[str, list[dict]] = {}
+    failed = False
+    for path in programs:
+        diags = check_program(read_source(path), path=path)
+        out[path] = [d.to_dict() for d in diags]
+        errors = sum(d.severity == "error" for d in diags)
+        warnings = len(diags) - errors
+        failed |= errors > 0
+        if not as_json:
+            for d in diags:
+                click.echo(d.render() + "\n", err=errors > 0)
+            summary = "ok" if not diags else (
+                f"{errors} error{'s' * (errors != 1)}, "
+                f"{warnings} warning{'s' * (warnings != 1)}")
+            click.echo(f"{path}: {summary}", err=errors > 0)
+    if as_json:
+        echo_json(out)
+    if failed:
+        sys.exit(1)
