@@ -21,6 +21,7 @@ register("sphere", "least_squares", dims=(3,), min_points=4)(
     _leastsq.sphere_least_squares)
 register("cylinder", "least_squares", dims=(3,), min_points=5)(
     _leastsq.cylinder_least_squares)
+from . import _minzone  # noqa: E402, F401  (registers the Chebyshev-type methods)
 
 
 def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> LineFit:

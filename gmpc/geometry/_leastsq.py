@@ -31,6 +31,7 @@ __all__ = [
     "sphere_least_squares",
     "cylinder_least_squares",
     "circle2d_core",
+    "project_to_plane",
 ]
 
 # Relative thickness below which points count as exactly collinear or coplanar.
@@ -171,6 +172,20 @@ def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
     return centre, radius, resid, jac, iters, scale
 
 
+def project_to_plane(points: np.ndarray, *, feature: str = "circle"):
+    """Coordinates of 3-D points in their least-squares plane, as NIST fits 3-D circles.
+
+    Returns ``(uv, origin, e1, e2, normal)``: ``origin + u e1 + v e2`` is the projection
+    of each point, and `normal` has its largest component positive.
+    """
+    pc, _, _, _, vt = _plane_frame(points, feature=feature)
+    normal = orient_largest_positive(vt[2])
+    e1 = vt[0]
+    e2 = np.cross(normal, e1)
+    uv = np.column_stack([(points - pc) @ e1, (points - pc) @ e2])
+    return uv, pc, e1, e2, normal
+
+
 def circle_least_squares(points: np.ndarray) -> CircleFit:
     """Least-squares circle; 3-D points are fitted in their least-squares plane."""
     n, d = points.shape
@@ -178,11 +193,7 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
         uv = points
         normal = None
     else:
-        pc, _, _, _, vt = _plane_frame(points, feature="circle")
-        normal = orient_largest_positive(vt[2])
-        e1 = vt[0]
-        e2 = np.cross(normal, e1)
-        uv = np.column_stack([(points - pc) @ e1, (points - pc) @ e2])
+        uv, pc, e1, e2, normal = project_to_plane(points)
     centre2, radius, resid, jac, iters, scale = circle2d_core(uv)
     if d == 2:
         centre = centre2

@@ -65,6 +65,8 @@ _COMMON_DOC = """
         Chebyshev fits.
     contacts : tuple of Contact
         For Chebyshev-type fits, the points that define the solution.
+    notes : tuple of str
+        Remarks on the result, such as why it could not be certified.
 """
 
 
@@ -100,6 +102,7 @@ class LineFit(_FitMixin, Result):
     iterations: int = 0
     certified: bool = False
     contacts: tuple[Contact, ...] = ()
+    notes: tuple[str, ...] = ()
 
     _extra_dict = ("std_errors",)
 
@@ -134,6 +137,7 @@ class PlaneFit(_FitMixin, Result):
     iterations: int = 0
     certified: bool = False
     contacts: tuple[Contact, ...] = ()
+    notes: tuple[str, ...] = ()
 
     _extra_dict = ("std_errors",)
 

@@ -1,0 +1,21 @@
+"""Registration of the minimum-zone, inscribed and circumscribed methods."""
+
+from __future__ import annotations
+
+from ._minzone_circle import (
+    circle_maximum_inscribed,
+    circle_minimum_circumscribed,
+    circle_minimum_zone,
+    sphere_minimum_circumscribed,
+)
+from ._minzone_flat import line_minimum_zone, plane_minimum_zone
+from ._registry import register
+
+register("line", "minimum_zone", dims=(2,), min_points=3)(line_minimum_zone)
+register("plane", "minimum_zone", dims=(3,), min_points=4)(plane_minimum_zone)
+register("circle", "minimum_zone", dims=(2, 3), min_points=3)(circle_minimum_zone)
+register("circle", "maximum_inscribed", dims=(2, 3), min_points=3)(circle_maximum_inscribed)
+register("circle", "minimum_circumscribed", dims=(2, 3), min_points=2)(
+    circle_minimum_circumscribed)
+register("sphere", "minimum_circumscribed", dims=(3,), min_points=2)(
+    sphere_minimum_circumscribed)

@@ -1,0 +1,329 @@
+"""Minimum-zone straightness and flatness: the narrowest pair of parallel lines or planes.
+
+Default algorithm ``"exchange"``: in a frame whose last axis is the current normal, the
+vertical Chebyshev problem is solved exactly by the dual-simplex exchange over a working
+set of extreme points (with violators added from all points); the optimum's normal
+(from its 3 or 4 contacts) becomes the next frame, until the contacts repeat. Each
+frame's optimum is at least as narrow as the last, so the loop ends at a zone whose
+contacts satisfy the alternation condition in their own frame: a strict local minimum
+of the orthogonal width.
+
+Global optimality is then proved by a bound: a direction at angle theta from the
+normal gives a width of at least sin(theta) D - w, with D a lower bound on the width of
+the points' projection, so only directions with sin(theta) < 2 w / D can do better; in
+that cone the width grows at least as kappa |g| - w |g|^2 / 2 (kappa the sharpness of
+the contacts, g the slope), which is positive when kappa > w tan(theta) / 2.
+
+Seed algorithms for straightness: ``"hull"`` (thesis §3.3.1, every hull edge against
+every hull vertex) and ``"rotating_calipers"`` (the same minimum in O(h)); ``"lp"``
+solves the seed's Chebyshev LP (HiGHS) in re-aligned frames for lines and planes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._results import Contact
+from .._validation import check_option
+from ..errors import DegenerateGeometryError
+from ._minzone_core import (
+    Reference,
+    _dual_weights,
+    extreme_indices,
+    is_dual_feasible,
+    min_width_2d,
+    rounding_tol,
+    sharpness,
+    solve_on_working_set,
+)
+from ._minzone_lp import solve_seed_lp
+from ._numerics import (
+    centre_and_scale,
+    column_condition,
+    orient_along,
+    orient_largest_positive,
+    principal_axes,
+)
+from ._results import LineFit, PlaneFit
+
+__all__ = ["line_minimum_zone", "plane_minimum_zone", "LINE_ALGORITHMS",
+           "PLANE_ALGORITHMS"]
+
+LINE_ALGORITHMS = ("exchange", "rotating_calipers", "hull", "lp")
+PLANE_ALGORITHMS = ("exchange", "lp")
+
+_FLAT = 1e-10
+_WORKING = 32
+
+
+def _frame(normal: np.ndarray) -> np.ndarray:
+    """Rows: an orthonormal basis of the hyperplane normal to `normal`, then `normal`."""
+    d = normal.shape[0]
+    if d == 2:
+        return np.array([[normal[1], -normal[0]], normal])
+    helper = np.eye(3)[int(np.argmin(np.abs(normal)))]
+    e1 = np.cross(helper, normal)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(normal, e1)
+    return np.vstack([e1, e2, normal])
+
+
+def _initial_reference(x: np.ndarray) -> Reference | None:
+    """A dual-feasible reference from the in-frame coordinates x (n, d-1)."""
+    n, k = x.shape
+    if k == 1:
+        xs = x[:, 0]
+        lo, hi = int(np.argmin(xs)), int(np.argmax(xs))
+        mid = int(np.argmin(np.abs(xs - 0.5 * (xs[lo] + xs[hi]))))
+        idx = np.array([lo, mid, hi])
+        sign = np.array([1.0, -1.0, 1.0])
+    else:
+        # Three support points 120 degrees apart, and the point nearest their centroid.
+        dirs = np.array([[math.cos(a), math.sin(a)] for a in (0.5 * math.pi,
+                         0.5 * math.pi + 2.0944, 0.5 * math.pi + 4.1888)])
+        tri = np.argmax(x @ dirs.T, axis=0)
+        cen = x[tri].mean(axis=0)
+        inner = int(np.argmin(np.einsum("ij,ij->i", x - cen, x - cen)))
+        idx = np.array([*tri, inner])
+        sign = np.array([1.0, 1.0, 1.0, -1.0])
+    g = np.column_stack([np.ones(idx.shape[0]), x[idx]])
+    if np.unique(idx).shape[0] == idx.shape[0] and is_dual_feasible(g, sign):
+        return Reference(idx, sign)
+    return None
+
+
+def _reference_by_lp(g: np.ndarray, f: np.ndarray, working: np.ndarray) -> Reference:
+    theta, h, active, signs, _ = solve_seed_lp(g[working], f[working])
+    idx = working[active]
+    if idx.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[idx], signs):
+        raise DegenerateGeometryError(
+            "the points do not determine a minimum zone (too few in general position)."
+        )
+    return Reference(idx, signs)
+
+
+def _solve_in_frame(q: np.ndarray, normal: np.ndarray, ref: Reference | None,
+                    tol: float, algorithm: str):
+    basis = _frame(normal)
+    local = q @ basis.T
+    x, z = local[:, :-1], local[:, -1]
+    g = np.column_stack([np.ones(q.shape[0]), x])
+    if algorithm == "lp":
+        theta, _, active, signs, _ = solve_seed_lp(g, z)
+        ref = Reference(active, signs)
+        if active.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[active], signs):
+            raise DegenerateGeometryError(
+                "the points do not determine a minimum zone (too few in general position)."
+            )
+        return theta, ref, 1, 1, basis
+    working = extreme_indices(z, _WORKING)
+    if ref is None or not is_dual_feasible(g[ref.index], ref.sign):
+        ref = _initial_reference(x[working])
+        ref = (Reference(working[ref.index], ref.sign) if ref is not None
+               else _reference_by_lp(g, z, working))
+    theta, _, ref, iters, passes = solve_on_working_set(g, z, working, ref, tol=tol)
+    return theta, ref, iters, passes, basis
+
+
+def _zone(points: np.ndarray, algorithm: str, feature: str):
+    """Minimum zone of 2-D (lines) or 3-D (planes) points in scaled coordinates."""
+    n, d = points.shape
+    centroid, scale, q = centre_and_scale(points)
+    s, vt = principal_axes(q)
+    if s[d - 2] <= _FLAT * s[0]:
+        what = "line" if d == 2 else "plane"
+        if d == 2:
+            raise DegenerateGeometryError(
+                "points are all identical or collinear on one point; a line needs at "
+                "least 2 distinct points."
+            )
+        raise DegenerateGeometryError(
+            f"points are collinear; a {what} needs points that are not all on one line."
+        )
+    tol = rounding_tol(float(np.abs(q).max()))
+    normal = vt[d - 1]
+    if s[d - 1] <= _FLAT * s[0]:
+        # Exactly straight or flat to rounding: the zone is the principal plane.
+        return _finish(points, centroid, scale, q, normal, None, tol, 0, algorithm,
+                       notes=("the points are collinear or coplanar to rounding; the "
+                              "zone has zero width and no contacts",))
+    ref = None
+    seen: set[tuple] = set()
+    total = 0
+    for _ in range(100):
+        theta, ref, iters, _, basis = _solve_in_frame(q, normal, ref, tol, algorithm)
+        total += iters
+        key = tuple(sorted(zip(ref.index.tolist(), ref.sign.tolist(), strict=True)))
+        # The zone planes are z = theta0 + theta1 x (+ theta2 y) in this frame.
+        local_normal = np.concatenate([-theta[1:], [1.0]])
+        new_normal = basis.T @ (local_normal / np.linalg.norm(local_normal))
+        if key in seen:
+            break
+        seen.add(key)
+        normal = new_normal
+    return _finish(points, centroid, scale, q, normal, ref, tol, total, algorithm)
+
+
+def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
+            notes=()):
+    n, d = points.shape
+    basis = _frame(normal)
+    local = q @ basis.T
+    x, z = local[:, :-1], local[:, -1]
+    upper, lower = float(z.max()), float(z.min())
+    width = upper - lower
+    mid = 0.5 * (upper + lower)
+    notes = list(notes)
+    certified = False
+    contacts: tuple[Contact, ...] = ()
+    condition = 1.0
+    if ref is not None:
+        is_up = ref.sign > 0
+        on_boundary = np.where(is_up, np.abs(z[ref.index] - upper),
+                               np.abs(z[ref.index] - lower)) <= 4 * tol
+        kappa = sharpness(x[ref.index[~is_up]], x[ref.index[is_up]])
+        g = np.column_stack([np.ones(ref.index.shape[0]), x[ref.index]])
+        y = _dual_weights(g, ref.sign)
+        condition = column_condition(np.column_stack([ref.sign[:, None] * g,
+                                                      np.ones(g.shape[0])]))
+        alternation = (y is not None and bool(np.all(y > 1e-12)) and kappa > 1e-12)
+        certified = bool(on_boundary.all() and alternation)
+        if not certified:
+            notes.append("the contacts do not satisfy the alternation condition; the "
+                         "zone is not certified minimal")
+        else:
+            extent = _projected_width(x, z, ref.index, d)
+            bound_ok = False
+            if extent > 2.0 * width:
+                sin_t = 2.0 * width / extent
+                tan_t = sin_t / math.sqrt(1.0 - sin_t * sin_t)
+                bound_ok = kappa > 0.5 * width * tan_t
+            if not bound_ok:
+                notes.append("the alternation condition holds (a strict local minimum), "
+                             "but the zone is too wide for the extent of the points to "
+                             "prove it global")
+        contacts = tuple(
+            Contact(index=int(i), role="upper" if sg > 0 else "lower",
+                    deviation=float(scale * (z[i] - mid)))
+            for i, sg in zip(ref.index, ref.sign, strict=True))
+    dev = scale * (z - mid)
+    rms = math.sqrt(float(dev @ dev) / n)
+    point = centroid + scale * mid * normal
+    name = {"exchange": "exchange (dual simplex, re-aligned frame)",
+            "lp": "seed Chebyshev LP (HiGHS), re-aligned frame",
+            "rotating_calipers": "convex hull + rotating calipers",
+            "hull": "convex hull, every edge against every vertex (thesis §3.3.1)"}[algorithm]
+    common = dict(method="minimum_zone", algorithm=name, n_points=n, point=point,
+                  form_error=float(scale * width), deviations=dev, rms=rms,
+                  covariance=None, condition_number=float(condition),
+                  iterations=int(iterations), certified=certified, contacts=contacts,
+                  notes=tuple(notes))
+    if d == 2:
+        direction = orient_along(np.array([normal[1], -normal[0]]), points[-1] - points[0])
+        if float(direction @ np.array([normal[1], -normal[0]])) < 0:
+            normal = -normal
+            common["deviations"] = -dev
+            common["contacts"] = tuple(
+                Contact(index=c.index, role="lower" if c.role == "upper" else "upper",
+                        deviation=-c.deviation) for c in contacts)
+        return LineFit(direction=direction, normal=normal,
+                       parameter_names=("offset", "angle"), **common)
+    oriented = orient_largest_positive(normal)
+    if oriented[0] != normal[0] or oriented[1] != normal[1] or oriented[2] != normal[2]:
+        common["deviations"] = -dev
+        common["contacts"] = tuple(
+            Contact(index=c.index, role="lower" if c.role == "upper" else "upper",
+                    deviation=-c.deviation) for c in contacts)
+    return PlaneFit(normal=oriented, parameter_names=("offset", "tilt_1", "tilt_2"),
+                    **common)
+
+
+def _projected_width(x: np.ndarray, z: np.ndarray, ref_index: np.ndarray, d: int) -> float:
+    """A lower bound on the width of the points' projection onto the zone's plane."""
+    if d == 2:
+        return float(x[:, 0].max() - x[:, 0].min())
+    # The width of any subset is a lower bound: use the extremes in 16 directions.
+    ang = np.linspace(0.0, math.pi, 8, endpoint=False)
+    dirs = np.column_stack([np.cos(ang), np.sin(ang)])
+    proj = x @ dirs.T
+    sub = np.unique(np.concatenate([np.argmax(proj, axis=0), np.argmin(proj, axis=0),
+                                    ref_index]))
+    return min_width_2d(x[sub])
+
+
+def _caliper_zone(points: np.ndarray, algorithm: str):
+    from scipy.spatial import ConvexHull, QhullError
+
+    centroid, scale, q = centre_and_scale(points)
+    s, vt = principal_axes(q)
+    if s[0] == 0:
+        raise DegenerateGeometryError(
+            "points are all identical; a line needs at least 2 distinct points.")
+    tol = rounding_tol(float(np.abs(q).max()))
+    if s[1] <= _FLAT * s[0]:
+        return _finish(points, centroid, scale, q, vt[1], None, tol, 0, algorithm,
+                       notes=("the points are collinear to rounding; the zone has zero "
+                              "width and no contacts",))
+    try:
+        hull = ConvexHull(q)
+    except QhullError as exc:
+        raise DegenerateGeometryError(
+            f"the convex hull of the points could not be built ({exc.args[0][:60]}...)."
+        ) from None
+    v = hull.vertices  # counter-clockwise
+    hp = q[v]
+    h = hp.shape[0]
+    nxt = np.roll(np.arange(h), -1)
+    edges = hp[nxt] - hp
+    length = np.hypot(edges[:, 0], edges[:, 1])
+    if algorithm == "hull":
+        # Thesis §3.3.1: for each edge, the largest distance of any hull vertex; then
+        # the smallest of those maxima.
+        best, best_e, best_j = math.inf, -1, -1
+        for e in range(h):
+            rel = hp - hp[e]
+            dist = (edges[e, 0] * rel[:, 1] - edges[e, 1] * rel[:, 0]) / length[e]
+            j = int(np.argmax(dist))
+            if dist[j] < best:
+                best, best_e, best_j = float(dist[j]), e, j
+    else:
+        # Rotating calipers: the antipodal vertex only moves forward with the edge.
+        best, best_e, best_j = math.inf, -1, -1
+        j = 1
+
+        def dist_to(e: int, k: int) -> float:
+            rel = hp[k] - hp[e]
+            return float((edges[e, 0] * rel[1] - edges[e, 1] * rel[0]) / length[e])
+
+        for e in range(h):
+            while dist_to(e, (j + 1) % h) >= dist_to(e, j) and (j + 1) % h != e:
+                j = (j + 1) % h
+            dj = dist_to(e, j)
+            if dj < best:
+                best, best_e, best_j = dj, e, j
+    e0, e1 = v[best_e], v[nxt[best_e]]
+    direction = q[e1] - q[e0]
+    normal = np.array([-direction[1], direction[0]]) / np.linalg.norm(direction)
+    # The pair lies on the "lower" line (deviation 0 along the inward normal).
+    ref = Reference(np.array([e0, e1, v[best_j]]), np.array([-1.0, -1.0, 1.0]))
+    return _finish(points, centroid, scale, q, normal, ref, tol, h, algorithm)
+
+
+def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> LineFit:
+    """Minimum-zone (Chebyshev) straightness of 2-D points, orthogonal distances."""
+    algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
+    if algorithm in ("hull", "rotating_calipers"):
+        return _caliper_zone(points, algorithm)
+    fit = _zone(points, algorithm, "line")
+    if any("prove it global" in note for note in fit.notes):
+        # The exhaustive hull search settles what the bound could not.
+        return _caliper_zone(points, "rotating_calipers")
+    return fit
+
+
+def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
+    """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
+    algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
+    return _zone(points, algorithm, "plane")
