@@ -25,6 +25,7 @@ from .geometry import (
     RectangleResult,
     SphereFit,
     angle_between,
+    chebyshev_lp,
     distance_between_lines,
     distance_point_line,
     distance_point_plane,
@@ -36,6 +37,8 @@ from .geometry import (
     fit_plane,
     fit_sphere,
     intersect_lines,
+    level_heights,
+    solve_chebyshev_lp,
 )
 
 try:
@@ -69,4 +72,7 @@ __all__ = [
     "distance_point_plane",
     "distance_between_lines",
     "intersect_lines",
+    "chebyshev_lp",
+    "solve_chebyshev_lp",
+    "level_heights",
 ]

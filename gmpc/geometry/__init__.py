@@ -1,10 +1,17 @@
 """Feature fits and geometric relations.
 
 Least-squares and other association criteria (chosen by ``method=``), rectangles,
-angles, distances and intersections.
+angles, distances and intersections; the seed's Chebyshev LP pre-processor.
 """
 
 from ._fits import fit_circle, fit_cylinder, fit_line, fit_plane, fit_sphere
+from ._minzone_lp import (
+    ChebyshevLP,
+    ChebyshevLPFit,
+    chebyshev_lp,
+    level_heights,
+    solve_chebyshev_lp,
+)
 from ._rectangle import RectangleResult, evaluate_rectangle
 from ._registry import methods
 from ._relations import (
@@ -42,4 +49,9 @@ __all__ = [
     "intersect_lines",
     "limacon_from_sums",
     "LimaconSums",
+    "chebyshev_lp",
+    "solve_chebyshev_lp",
+    "level_heights",
+    "ChebyshevLP",
+    "ChebyshevLPFit",
 ]

@@ -11,8 +11,8 @@ from ._minzone_circle import (
 from ._minzone_flat import line_minimum_zone, plane_minimum_zone
 from ._registry import register
 
-register("line", "minimum_zone", dims=(2,), min_points=3)(line_minimum_zone)
-register("plane", "minimum_zone", dims=(3,), min_points=4)(plane_minimum_zone)
+register("line", "minimum_zone", dims=(2,), min_points=2)(line_minimum_zone)
+register("plane", "minimum_zone", dims=(3,), min_points=3)(plane_minimum_zone)
 register("circle", "minimum_zone", dims=(2, 3), min_points=3)(circle_minimum_zone)
 register("circle", "maximum_inscribed", dims=(2, 3), min_points=3)(circle_maximum_inscribed)
 register("circle", "minimum_circumscribed", dims=(2, 3), min_points=2)(

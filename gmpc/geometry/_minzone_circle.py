@@ -41,6 +41,7 @@ from ._minzone_core import (
     origin_in_hull,
     rounding_tol,
     sharpness,
+    spread_subset,
 )
 from ._numerics import arc_coverage, centre_and_scale, column_condition, principal_axes
 from ._results import CircleFit, SphereFit
@@ -208,17 +209,28 @@ def _mz_subset(q: np.ndarray, c: np.ndarray, ref: Reference | None, tol: float,
 
 
 def _mz_certificate(q: np.ndarray, c: np.ndarray, ref: Reference, tol: float):
+    """(certified, contacts as (index, role), condition) at centre c."""
     r = _dist(q, c)
     r_in, r_out = float(r.min()), float(r.max())
     up = ref.index[ref.sign > 0]
     lo = ref.index[ref.sign < 0]
     on = bool(np.all(np.abs(r[up] - r_out) <= 4 * tol)
               and np.all(np.abs(r[lo] - r_in) <= 4 * tol))
-    u = (q[ref.index] - c) / r[ref.index][:, None]
-    kappa = sharpness(u[ref.sign < 0], u[ref.sign > 0])
+    safe = np.where(r == 0, 1.0, r)
+    u = (q - c) / safe[:, None]
+    kappa = sharpness(u[lo], u[up])
     g = np.column_stack([ref.sign[:, None] * np.column_stack(
-        [np.ones(ref.index.size), -u]), np.ones(ref.index.size)])
-    return on and kappa > 1e-12, kappa, column_condition(g)
+        [np.ones(ref.index.size), -u[ref.index]]), np.ones(ref.index.size)])
+    roles = [(int(i), "outer" if s > 0 else "inner")
+             for i, s in zip(ref.index, ref.sign, strict=True)]
+    if on and kappa <= 1e-12 and r_out - r_in > 4 * tol:
+        # Ties: the condition holds if it holds for the whole active set.
+        up = spread_subset(np.flatnonzero(r >= r_out - 4 * tol))
+        lo = spread_subset(np.flatnonzero(r <= r_in + 4 * tol))
+        kappa = sharpness(u[lo], u[up])
+        if kappa > 1e-12:
+            roles = [(int(i), "outer") for i in up] + [(int(i), "inner") for i in lo]
+    return on and kappa > 1e-12, roles, column_condition(g)
 
 
 def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> CircleFit:
@@ -269,7 +281,7 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
         name = ("exchange (dual simplex on the linearised zone, exact 2+2 centre)"
                 if algorithm == "exchange" else
                 "seed Chebyshev LP (HiGHS) on the linearised zone, exact 2+2 centre")
-    certified, kappa, cond = _mz_certificate(q, c, ref, tol)
+    certified, roles, cond = _mz_certificate(q, c, ref, tol)
     notes = []
     r = _dist(q, c)
     if float(r.max() - r.min()) <= 4 * tol:
@@ -277,8 +289,6 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
     elif not certified:
         notes.append("the contacts do not satisfy the alternation condition; the zone "
                      "is not certified minimal")
-    roles = [(i, "outer" if s > 0 else "inner") for i, s in zip(ref.index, ref.sign,
-                                                                 strict=True)]
     return _circle_result(plane, c, roles, method="minimum_zone", kind="mz",
                           algorithm=name, iterations=iters, certified=certified,
                           notes=notes, condition=cond)
@@ -353,12 +363,14 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
     u = (plane.q[support] - c) / r
     certified = origin_in_hull(u, tol=1e-9)
     notes = []
-    res_arc = None
-    d = plane.q - c
-    res_arc = arc_coverage(np.arctan2(d[:, 1], d[:, 0]))
-    if res_arc < math.pi:
-        notes.append("the points span less than 180 degrees about the centre: the "
-                     "circle is set by the chord of the arc, not by its curvature")
+    # Coverage about the circle through the points (algebraic fit), not about the
+    # circumscribed centre, which always sees an arc's chord as a diameter.
+    d = plane.q - _kasa_start(plane.q)
+    cover = arc_coverage(np.arctan2(d[:, 1], d[:, 0]))
+    if cover < math.pi:
+        notes.append(f"the points span only {math.degrees(cover):.1f} degrees of the "
+                     "circle through them: the circumscribed circle is set by the chord "
+                     "of the arc, not by its curvature")
     return _circle_result(plane, c, [(i, "outer") for i in support],
                           method="minimum_circumscribed", kind="mcc",
                           algorithm="Welzl on a working set checked against all points",

@@ -224,3 +224,10 @@ def min_width_2d(pts: np.ndarray) -> float:
 def rounding_tol(scale: float, n_terms: int = 8) -> float:
     """Rounding allowance for deviations of coordinates of size `scale`."""
     return n_terms * 16.0 * EPS * max(scale, math.ldexp(1.0, -1000))
+
+
+def spread_subset(index: np.ndarray, cap: int = 64) -> np.ndarray:
+    """At most `cap` of `index`, evenly spread through it."""
+    if index.size <= cap:
+        return index
+    return index[np.linspace(0, index.size - 1, cap).astype(int)]

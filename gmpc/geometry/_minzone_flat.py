@@ -37,6 +37,7 @@ from ._minzone_core import (
     rounding_tol,
     sharpness,
     solve_on_working_set,
+    spread_subset,
 )
 from ._minzone_lp import solve_seed_lp
 from ._numerics import (
@@ -179,7 +180,9 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
     certified = False
     contacts: tuple[Contact, ...] = ()
     condition = 1.0
-    if ref is not None:
+    if ref is None:
+        certified = width <= 4 * tol
+    else:
         is_up = ref.sign > 0
         on_boundary = np.where(is_up, np.abs(z[ref.index] - upper),
                                np.abs(z[ref.index] - lower)) <= 4 * tol
@@ -189,6 +192,15 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
         condition = column_condition(np.column_stack([ref.sign[:, None] * g,
                                                       np.ones(g.shape[0])]))
         alternation = (y is not None and bool(np.all(y > 1e-12)) and kappa > 1e-12)
+        if on_boundary.all() and not alternation:
+            # Ties: the condition holds if it holds for the whole active set.
+            top = spread_subset(np.flatnonzero(z >= upper - 4 * tol))
+            bot = spread_subset(np.flatnonzero(z <= lower + 4 * tol))
+            kappa = sharpness(x[bot], x[top])
+            if kappa > 1e-12:
+                alternation = True
+                ref = Reference(np.concatenate([top, bot]),
+                                np.concatenate([np.ones(top.size), -np.ones(bot.size)]))
         certified = bool(on_boundary.all() and alternation)
         if not certified:
             notes.append("the contacts do not satisfy the alternation condition; the "
