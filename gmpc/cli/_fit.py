@@ -68,6 +68,11 @@ def format_fit(feature: str, fit) -> str:
     certified = "yes" if fit.certified else "no"
     row("certified", certified + ("" if not fit.contacts else
                                   f" ({len(fit.contacts)} contacts)"))
+    shown = fit.contacts[:8]
+    for c in shown:
+        row("contact", f"point {c.index} ({c.role}), deviation {c.deviation:+.6g}")
+    if len(fit.contacts) > len(shown):
+        row("contact", f"... and {len(fit.contacts) - len(shown)} more (see --json)")
     for note in getattr(fit, "notes", ()):
         row("note", note)
     return "\n".join(lines)
@@ -77,11 +82,16 @@ def format_fit(feature: str, fit) -> str:
 @click.argument("feature", type=click.Choice(_FEATURES))
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--method", "-m", default="least-squares", show_default=True,
-              help="Association criterion, e.g. least-squares, minimum-zone.")
+              help="Association criterion: least-squares, minimum-zone, "
+                   "maximum-inscribed, minimum-circumscribed (see docs).")
+@click.option("--algorithm", "-a", default=None,
+              help="Algorithm of the method, e.g. exchange, voronoi, lp, hull "
+                   "(default: the method's own).")
 @click.option("--columns", default=None, metavar="I,J[,K]",
               help="Use only these (0-based) columns of the file.")
 @click.option("--json", "as_json", is_flag=True, help="Print the full result as JSON.")
-def fit(feature: str, file: str, method: str, columns: str | None, as_json: bool) -> None:
+def fit(feature: str, file: str, method: str, algorithm: str | None, columns: str | None,
+        as_json: bool) -> None:
     """Fit FEATURE to the points in FILE.
 
     FILE is CSV, TSV or whitespace text (an optional header row, # comments) or a
@@ -92,7 +102,8 @@ def fit(feature: str, file: str, method: str, columns: str | None, as_json: bool
 
     points = read_points(file, columns=_parse_columns(columns))
     func = getattr(geometry, f"fit_{feature}")
-    result = func(points, method=method)
+    options = {} if algorithm is None else {"algorithm": algorithm}
+    result = func(points, method=method, **options)
     if as_json:
         out = result.to_dict()
         out["feature"] = feature

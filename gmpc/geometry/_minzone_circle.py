@@ -476,8 +476,8 @@ def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
             break
     if not cand.size:
         raise DegenerateGeometryError(
-            "no empty circle is centred inside the convex hull of the points; the "
-            "points do not bound an inscribed circle."
+            "the points do not bound an inscribed circle: no empty circle through three "
+            "of them is centred inside their convex hull."
         )
     k = int(cand[0])
     centre = _circumcentre(*q[simp[k]])
