@@ -247,7 +247,8 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
 
     def flush() -> None:
         last = toks[-1]
-        toks.append(("END", "", last[_LINE], last[_END], last[_END] + 1))
+        # The END token sits after the last token, on the statement's last line.
+        toks.append(("END", "", line, last[_END], last[_END] + 1))
         try:
             stmt = _statement(toks, source)
         except _ParseError as exc:

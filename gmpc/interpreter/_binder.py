@@ -129,7 +129,9 @@ class _Binder:
         if st.major in majors:
             minors = [c.minor for c in COMMANDS.values() if c.major == st.major]
             shown = ", ".join(f"{st.major}/{m}" for m in minors)
-            hint = did_you_mean(st.command, [f"{st.major}/{m}" for m in minors])
+            hint = did_you_mean(st.minor, minors)
+            if hint:
+                hint = f"; did you mean {st.major}/{hint[len('; did you mean '):-1]}?"
             msg = f"{st.command} is not a {st.major} command{hint}" if hint else (
                 f"{st.command} is not a {st.major} command; the {st.major} commands are "
                 f"{shown}")
@@ -334,11 +336,13 @@ class _Binder:
                                         "takes its hits itself", st.command_span)
             elif role == "close":
                 if not stack or stack[-1][0] != "block":
-                    if stack:
+                    if block is not None:
                         opened = self.statements[stack[-1][1]]
                         self.error("E0308", f"DONE/ is inside the LOOP/TIMES of line "
                                             f"{opened.line}; close the loop with ENDOF/LOOP "
                                             "first", st.command_span)
+                        # Close the block anyway, so one mistake gives one error.
+                        stack = [e for e in stack if e[1] != block]
                     else:
                         self.error("E0303", "DONE/ has no GEOMETRIC/ or AUTO/CIR block to "
                                             "close", st.command_span)
@@ -349,11 +353,15 @@ class _Binder:
                 loop_ids.append(i)
             elif role == "endloop":
                 if not stack or stack[-1][0] != "loop":
-                    if stack:
+                    if loop_ids:
                         opened = self.statements[stack[-1][1]]
                         self.error("E0308", f"ENDOF/LOOP is inside the {opened.command} "
                                             f"block of line {opened.line}; close the block "
                                             "with DONE/ first", st.command_span)
+                        j = loop_ids.pop()
+                        stack = [e for e in stack if e[1] != j]
+                        self.loop_end[j] = i
+                        self.loop_start[i] = j
                     else:
                         self.error("E0304", "ENDOF/LOOP has no LOOP/TIMES to close",
                                    st.command_span)
@@ -468,7 +476,8 @@ class _Binder:
     def check_values(self, a, ctx: _Ctx) -> None:
         if isinstance(a, Neg):
             a = a.operand
-        if isinstance(a, Ref):
+        # A bare name in a value position was reported by check_args.
+        if isinstance(a, Ref) and a.field is not None:
             self.check_name(a, ctx)
 
     def check_label(self, ref: Ref, i: int) -> None:
@@ -530,8 +539,10 @@ class _Binder:
             if ctx.cmd is not None and ctx.cmd.role == "end" and not ctx.loops:
                 rest = [s for s in self.statements[i + 1:]]
                 if rest and not self.labels_after(i):
-                    self.error("W0001", f"the {len(rest)} statements after ENDOF/PROGRAM "
-                                        "never run", rest[0].span, severity="warning")
+                    what = "statement" if len(rest) == 1 else f"{len(rest)} statements"
+                    self.error("W0001", f"the {what} after ENDOF/PROGRAM never run"
+                                        f"{'s' if len(rest) == 1 else ''}", rest[0].span,
+                               severity="warning")
                 break
 
     def labels_after(self, i: int) -> bool:

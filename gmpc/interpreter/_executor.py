@@ -227,6 +227,8 @@ class VM:
         line = span.line if span else None
         col = span.column if span else None
         stmt = f"{ins.stmt.command}: " if ins is not None else ""
+        # Like the binder's diagnostics, the message carries no final period.
+        message = message[:-1] if message.endswith(".") else message
         err = ProgramRuntimeError(f"{stmt}{message}", line=line, column=col,
                                   source_line=src.line_text(line) if line else None,
                                   path=src.path, code=code)
