@@ -117,7 +117,7 @@ def run(program: str, part: str | None, answers: dict[str, float], seed: int | N
     script.update(answers)
 
     ask = None
-    if click.get_text_stream("stdin").isatty():
+    if sys.stdin is not None and sys.stdin.isatty():
         def ask(name: str, text: str) -> float:
             click.echo(text, err=True)
             return click.prompt(name, type=float, err=True)

@@ -1,0 +1,72 @@
+"""Mutated programs: whatever the text, the interpreter reports diagnostics or a
+located ProgramError, and never lets another exception escape."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gmpc.errors import ProgramError
+from gmpc.interpreter import check, parse, run_program
+
+from ._machines import BlockMachine, BoreMachine
+
+ROOT = Path(__file__).resolve().parents[2]
+_CHARS = list("{}!,;/-.[]=09E \n") + ["SC1", "LOOP", "DONE/;", "ENDOF/LOOP;", "-1", "1E999"]
+
+
+def _mutate(text: str, rng: np.random.Generator) -> str:
+    lines = text.splitlines(True)
+    op = rng.integers(6)
+    if op == 0 and len(lines) > 1:                       # delete a line
+        del lines[rng.integers(len(lines))]
+    elif op == 1:                                        # duplicate a line
+        i = rng.integers(len(lines))
+        lines.insert(i, lines[i])
+    elif op == 2 and len(lines) > 1:                     # swap two lines
+        i, j = rng.integers(len(lines), size=2)
+        lines[i], lines[j] = lines[j], lines[i]
+    elif op == 3:                                        # truncate
+        return text[: rng.integers(len(text) + 1)]
+    else:                                                # replace or insert characters
+        out = "".join(lines)
+        for _ in range(rng.integers(1, 4)):
+            i = int(rng.integers(len(out) + 1))
+            tok = _CHARS[rng.integers(len(_CHARS))]
+            out = out[:i] + tok + out[i + (op == 4):]
+        return out
+    return "".join(lines)
+
+
+def _seeds():
+    return [
+        ("appendix_a_rectangle.avail", lambda: BlockMachine(),
+         {"WID.SC2": 3.5, "LEN.SC2": 5.0}),
+        ("appendix_b_circle.avail", lambda: BoreMachine(centre=(3.0, 3.0), radius=1.52),
+         {"THETA.SC2": 199.6, "ZONE.SC1": 0.2}),
+    ]
+
+
+@pytest.mark.parametrize("name, machine, answers", _seeds(), ids=lambda v: str(v)[:12])
+def test_mutants_never_escape_as_unexpected_exceptions(name, machine, answers):
+    text = (ROOT / "programs" / name).read_text()
+    rng = np.random.default_rng(20261214)
+    outcomes = {"diagnosed": 0, "ran": 0, "stopped": 0}
+    for _ in range(80):
+        mutant = _mutate(text, rng)
+        diags = check(mutant, path="mutant.avail")
+        if any(d.severity == "error" for d in diags):
+            outcomes["diagnosed"] += 1
+            d = next(d for d in diags if d.severity == "error")
+            assert d.line >= 1 and d.column >= 1 and d.code.startswith("E")
+            continue
+        try:
+            run_program(parse(mutant), machine(), answers=answers, max_steps=4000)
+            outcomes["ran"] += 1
+        except ProgramError as err:
+            assert err.line is not None and err.code.startswith("E")
+            outcomes["stopped"] += 1
+    # The mutants exercise both the binder's and the executor's paths.
+    assert outcomes["diagnosed"] > 0 and outcomes["ran"] + outcomes["stopped"] > 0, outcomes
