@@ -47,6 +47,9 @@ class Hit(Result):
         Ball centre at the trigger.
     compensated : bool
         Whether `point` is compensated for the tip radius.
+    feature : str or None
+        What was touched, as ``"name.face"``, when the machine knows (the simulated
+        CMM does; a real one does not).
     """
 
     point: np.ndarray
@@ -55,6 +58,7 @@ class Hit(Result):
     approach: np.ndarray
     centre: np.ndarray
     compensated: bool = True
+    feature: str | None = None
 
 
 @result
