@@ -8,6 +8,7 @@ The run-file format is documented in ``docs/simulator.md``.
 """
 
 from ._machine import OperatorTarget, Part, SimulatedCMM, TimeLog
+from ._models import GeometricErrors, Motion, ProbeModel
 from ._montecarlo import MonteCarloResult, monte_carlo
 from ._setup import Setup, example_parts, example_path, load_setup, setup_from_dict
 
@@ -21,6 +22,9 @@ __all__ = [
     "Part",
     "OperatorTarget",
     "TimeLog",
+    "ProbeModel",
+    "Motion",
+    "GeometricErrors",
     "example_parts",
     "example_path",
 ]

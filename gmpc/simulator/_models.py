@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MachineError
+from ..errors import InvalidInputError, MachineError
 from ._config import Table
 
 __all__ = [
@@ -281,6 +281,51 @@ class Motion:
     def probe_time(self, travel: float) -> float:
         """Seconds for a probing move of `travel` at probing speed, plus the dwell."""
         return max(travel, 0.0) / self.probing_speed + self.dwell
+
+    def plan_time(self, nominals, approaches, *, radius: float, start=None):
+        """Estimate the cycle time of probing `nominals` along `approaches`.
+
+        Each point costs a straight move to its approach point, a probing move of
+        `approach_distance` (the surface is assumed at the nominal point), the dwell
+        and a retract; this is what the simulated CMM spends on a perfect part.
+
+        Parameters
+        ----------
+        nominals, approaches : (n, 3) array_like
+            The planned points and unit directions of travel (machine coordinates).
+        radius : float
+            The effective tip radius.
+        start : array_like, optional
+            Where the ball centre starts (default: at the first approach point).
+
+        Returns
+        -------
+        TimeLog
+        """
+        from .._validation import as_points
+        from ._machine import TimeLog
+
+        pts = as_points(nominals, name="nominals", dims=(3,))
+        dirs = as_points(approaches, name="approaches", dims=(3,))
+        if len(dirs) != len(pts):
+            raise InvalidInputError(f"approaches must have one row per nominal point "
+                                    f"({len(pts)}), got {len(dirs)}.")
+        norms = np.linalg.norm(dirs, axis=1)
+        if np.any(norms == 0):
+            raise InvalidInputError("approaches must be non-zero vectors.")
+        dirs = dirs / norms[:, None]
+        pos = None if start is None else np.asarray(start, dtype=float)
+        moving = probing = 0.0
+        for p, a in zip(pts, dirs, strict=True):
+            approach_point = p - a * (radius + self.approach_distance)
+            if pos is not None:
+                moving += self.move_time(pos, approach_point)
+            probing += self.probe_time(self.approach_distance)
+            centre = p - a * radius
+            pos = centre - self.retract_distance * a
+            moving += self.move_time(centre, pos)
+        return TimeLog(moving=moving, probing=probing, manual=0.0, points=len(pts),
+                       manual_points=0)
 
 
 def trapezoid_time(d: float, v: float, acc: float) -> float:
