@@ -4,6 +4,8 @@ The top level holds the names most users need. Subpackages own one concern each:
 
 - :mod:`gmpc.geometry`: least-squares and other fits, rectangles, angles, distances;
 - :mod:`gmpc.io`: reading point files and tables;
+- :mod:`gmpc.planning`: how many points to probe and where;
+- :mod:`gmpc.stats`: intervals, tolerance factors, capability, acceptance decisions;
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -69,4 +71,44 @@ __all__ = [
     "distance_point_plane",
     "distance_between_lines",
     "intersect_lines",
+    "planning",
+    "stats",
+    "plan_points",
+    "PointPlan",
+    "detection_probability",
+    "mean_interval",
+    "tolerance_factor",
+    "capability",
+    "conformance_decision",
+    "Decision",
+    "Verdict",
+    "reference_interval",
 ]
+
+# Planning and statistics load scipy.stats (about 0.6 s), so they are imported on first use.
+_LAZY = {
+    "planning": "gmpc.planning",
+    "stats": "gmpc.stats",
+    "plan_points": "gmpc.planning",
+    "PointPlan": "gmpc.planning",
+    "detection_probability": "gmpc.planning",
+    "mean_interval": "gmpc.stats",
+    "tolerance_factor": "gmpc.stats",
+    "capability": "gmpc.stats",
+    "conformance_decision": "gmpc.stats",
+    "Decision": "gmpc.stats",
+    "Verdict": "gmpc.stats",
+    "reference_interval": "gmpc.stats",
+}
+
+
+def __getattr__(name: str):
+    """Import the planning and statistics names on first use (PEP 562)."""
+    if name in _LAZY:
+        import importlib
+
+        module = importlib.import_module(_LAZY[name])
+        value = module if module.__name__ == f"gmpc.{name}" else getattr(module, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'gmpc' has no attribute {name!r}")

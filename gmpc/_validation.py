@@ -17,6 +17,7 @@ from .errors import DegenerateGeometryError, InvalidInputError
 
 __all__ = [
     "as_points",
+    "as_sample",
     "as_vector",
     "check_option",
     "check_finite_real",
@@ -225,3 +226,42 @@ def check_open_unit(value: Any, *, name: str) -> float:
     if not 0.0 < out < 1.0:
         raise InvalidInputError(f"{name} must lie strictly between 0 and 1, got {value!r}.")
     return out
+
+
+def as_sample(values: Any, *, name: str = "data", min_size: int = 1) -> np.ndarray:
+    """Return `values` as a fresh 1-D float64 array of finite numbers.
+
+    Parameters
+    ----------
+    values : array_like
+        The observations.
+    name : str
+        The parameter name used in messages.
+    min_size : int
+        The least number of observations.
+
+    Raises
+    ------
+    InvalidInputError
+        On a wrong type or shape, a non-finite value or too few values.
+    """
+    try:
+        arr = np.array(values, dtype=np.float64, copy=True)
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            f"{name} must be a sequence of numbers, got {type(values).__name__} "
+            "that cannot be converted."
+        ) from None
+    if arr.ndim != 1:
+        raise InvalidInputError(
+            f"{name} must be one-dimensional, got shape {_shape_text(arr.shape)}."
+        )
+    if arr.size < min_size:
+        raise InvalidInputError(
+            f"{name} must hold at least {min_size} values, got {arr.size}."
+        )
+    finite = np.isfinite(arr)
+    if not finite.all():
+        i = int(np.flatnonzero(~finite)[0])
+        raise InvalidInputError(f"{name} must be finite, but value {i} is {arr[i]!r}.")
+    return arr

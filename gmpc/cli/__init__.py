@@ -15,6 +15,9 @@ __all__ = ["main", "cli"]
 
 _COMMANDS: dict[str, tuple[str, str]] = {
     "fit": ("gmpc.cli._fit", "fit"),
+    "plan": ("gmpc.cli._plan", "plan"),
+    "stats": ("gmpc.cli._stats", "stats"),
+    "accept": ("gmpc.cli._accept", "accept"),
 }
 
 

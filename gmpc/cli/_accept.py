@@ -1,0 +1,93 @@
+"""``gmpc accept``: conformance decisions (ISO 14253-1) and the thesis's lot rule."""
+
+from __future__ import annotations
+
+import click
+
+from ._common import echo_json
+
+
+def format_decision(d) -> str:
+    """Human-readable summary of a Decision."""
+    lines = [f"{d.value:.10g}: {d.verdict} ({d.rule})"]
+
+    def row(label: str, value: str) -> None:
+        lines.append(f"  {label:<18}{value}")
+
+    row("reason", d.reason)
+    row("acceptance zone", f"{d.acceptance_low:.10g} to {d.acceptance_high:.10g}")
+    row("P(conforms)", f"{d.conformance_probability:.4g}")
+    return "\n".join(lines)
+
+
+# ignore_unknown_options lets negative VALUES such as -0.5 through as arguments
+@click.command(context_settings={"ignore_unknown_options": True})
+@click.argument("values", nargs=-1, type=float, required=True)
+@click.option("--lower", type=float, help="Lower specification limit.")
+@click.option("--upper", type=float, help="Upper specification limit.")
+@click.option("--uncertainty", type=float, default=None,
+              help="Expanded uncertainty U of the measurement (ISO 14253-1 guard band).")
+@click.option("--coverage-factor", type=float, default=2.0, show_default=True,
+              help="k with U = k u, for the conformance probability.")
+@click.option("--guard-band", type=float, default=None,
+              help="Guard band other than U (by agreement).")
+@click.option("--master", type=click.Path(dir_okay=False),
+              help="Lot rule: a table of repeated measurements of the master part.")
+@click.option("--column", "-c", help="Lot rule: the column of --master to use.")
+@click.option("--confidence", type=float, default=0.95, show_default=True,
+              help="Lot rule: confidence of the reference interval.")
+@click.option("--interval", type=click.Choice(("confidence", "prediction")),
+              default="confidence", show_default=True,
+              help="Lot rule: the thesis's interval for the mean, or a prediction interval.")
+@click.option("--json", "as_json", is_flag=True, help="Print the decision(s) as JSON.")
+def accept(values: tuple[float, ...], lower, upper, uncertainty, coverage_factor,
+           guard_band, master, column, confidence, interval, as_json: bool) -> None:
+    """Decide whether measured VALUES conform.
+
+    With --lower/--upper and --uncertainty: the ISO 14253-1 decision for one VALUE
+    (conformance proven, nonconformance proven or neither). With --master FILE
+    --column NAME: the thesis's lot rule (section 3.5.2, step 5), accepting each VALUE
+    that lies inside the master's reference interval R +- t s/sqrt(n).
+    """
+    from ..errors import InvalidInputError
+    from ..stats import conformance_decision, reference_interval
+
+    if master is not None:
+        if lower is not None or upper is not None or guard_band is not None:
+            raise InvalidInputError("the lot rule (--master) takes no --lower, --upper or "
+                                    "--guard-band; its limits are the reference interval.")
+        if column is None:
+            raise InvalidInputError("--master needs --column, the column of the master's "
+                                    "measurements.")
+        from ..io import read_table
+
+        ref = reference_interval(read_table(master).column(column), confidence=confidence,
+                                 kind=interval)
+        decisions = ref.decide_all(values, uncertainty=uncertainty or 0.0,
+                                   coverage_factor=coverage_factor)
+        if as_json:
+            echo_json({"reference": ref.to_dict(), "decisions": [d.to_dict()
+                                                                 for d in decisions]})
+            return
+        click.echo(f"reference {master}, column {column}: n = {ref.n}, R = {ref.mean:.10g}, "
+                   f"s = {ref.std:.6g}")
+        click.echo(f"  interval          {ref.low:.10g} to {ref.high:.10g} "
+                   f"({100 * confidence:g}% {interval}, t = {ref.t:.4f})")
+        click.echo(f"  false rejection   {ref.false_rejection_probability:.4g} for a part "
+                   "like the master")
+        for d in decisions:
+            click.echo(format_decision(d))
+        return
+    if column is not None:
+        raise InvalidInputError("--column applies to --master.")
+    if uncertainty is None:
+        raise InvalidInputError("--uncertainty (the expanded uncertainty U) is required.")
+    if len(values) != 1:
+        raise InvalidInputError(f"give one VALUE for an ISO 14253-1 decision, got "
+                                f"{len(values)}.")
+    d = conformance_decision(values[0], lower=lower, upper=upper, uncertainty=uncertainty,
+                             coverage_factor=coverage_factor, guard_band=guard_band)
+    if as_json:
+        echo_json(d)
+    else:
+        click.echo(format_decision(d))

@@ -1,0 +1,129 @@
+"""``gmpc plan``: how many points to probe on a feature."""
+
+from __future__ import annotations
+
+import click
+
+from ._common import echo_json
+
+_LAYOUTS = ("equal", "inclusive", "jittered", "random", "grid", "hammersley", "halton")
+
+
+def _row(lines: list[str], label: str, value: str) -> None:
+    lines.append(f"  {label:<18}{value}")
+
+
+def format_plan(plan) -> str:
+    """Human-readable summary of a PointPlan."""
+    lines = [f"{plan.feature} plan: {plan.n_points} points, {plan.layout} layout"]
+    _row(lines, "defect", plan.defect)
+    p = f"{plan.detection_probability:.6g}"
+    if plan.target_probability is not None:
+        if plan.accept_rate is not None:
+            p += f" (target {plan.target_probability:.6g} = 1 - alpha/beta)"
+        elif plan.target_probability >= 1.0:
+            p += " (target 1: certain detection)"
+        else:
+            p += f" (target {plan.target_probability:.6g})"
+    _row(lines, "detection P", p)
+    if plan.depth is not None:
+        _row(lines, "per-hit q", f"{plan.hit_detection_probability:.6g} (depth {plan.depth:g}, "
+                                 f"noise {plan.noise:g}, threshold {plan.threshold:g})")
+        _row(lines, "false alarm", f"{plan.false_alarm_probability:.4g} on a perfect part")
+    if plan.escape_rate is not None:
+        _row(lines, "escape rate", f"{plan.escape_rate:.6g} (beta (1 - P), beta = "
+                                   f"{plan.defect_rate:g})")
+    _row(lines, "rule", plan.formula)
+    for note in plan.notes:
+        _row(lines, "note", note)
+    return "\n".join(lines)
+
+
+def format_filter_plan(plan) -> str:
+    """Human-readable summary of a FilterPlan."""
+    unit = " deg" if plan.feature == "circle" else ""
+    lines = [f"{plan.feature} plan: {plan.n_points} points (filter rule)"]
+    _row(lines, "spacing", f"{plan.spacing:.6g}{unit}")
+    _row(lines, "rule", plan.formula)
+    _row(lines, "source", plan.standard)
+    return "\n".join(lines)
+
+
+@click.command()
+@click.argument("feature", type=click.Choice(("circle", "line", "plane")))
+@click.option("--cone-angle", type=float, metavar="DEG",
+              help="Circle: the smallest defect's angular width, in degrees.")
+@click.option("--defect-width", type=float, help="Line: the smallest defect's width.")
+@click.option("--length", type=float, help="Line: its length.")
+@click.option("--defect-area", type=float, help="Plane: the smallest defect's area.")
+@click.option("--face-width", type=float, help="Plane: the rectangular face's width.")
+@click.option("--face-height", type=float, help="Plane: the rectangular face's height.")
+@click.option("--defect-shape", type=click.Choice(("disk", "square")), default="disk",
+              show_default=True, help="Plane: the defect's shape.")
+@click.option("--accept-rate", type=float, metavar="ALPHA",
+              help="Defect rate accepted on average (with --defect-rate).")
+@click.option("--defect-rate", type=float, metavar="BETA",
+              help="Expected rate of defective parts from production.")
+@click.option("--target-probability", "target", type=float, metavar="P",
+              help="Detection probability to reach (instead of the rates).")
+@click.option("--points", "n_points", type=int, metavar="N",
+              help="Evaluate N points instead of choosing a number.")
+@click.option("--layout", type=click.Choice(_LAYOUTS),
+              help="Where the hits go [default: equal; hammersley on planes].")
+@click.option("--depth", type=float, help="The defect's depth (with --noise).")
+@click.option("--noise", type=float, help="The probe's noise, one standard deviation.")
+@click.option("--threshold", type=float, help="Deviation a hit must exceed [default: 3 noise].")
+@click.option("--min-points", type=int, help="The fewest points to plan.")
+@click.option("--upr", type=float,
+              help="Circle, filter rule: cut-off in undulations per revolution.")
+@click.option("--cutoff", type=float,
+              help="Line or plane, filter rule: cut-off wavelength lambda_c.")
+@click.option("--json", "as_json", is_flag=True, help="Print the full plan as JSON.")
+def plan(feature: str, cone_angle, defect_width, length, defect_area, face_width,
+         face_height, defect_shape, accept_rate, defect_rate, target, n_points, layout,
+         depth, noise, threshold, min_points, upr, cutoff, as_json: bool) -> None:
+    """Plan the number of points for FEATURE (circle, line or plane).
+
+    By default the count finds the smallest defect for certain (circle: N >=
+    360/Theta). With --accept-rate and --defect-rate it is the thesis's
+    N = ceil((360/Theta)(1 - alpha/beta)); --target-probability asks for a detection
+    probability.
+    --upr or --cutoff switch to the filter rule (7 points per cut-off).
+    """
+    from ..errors import InvalidInputError
+    from ..planning import filter_rule_points, plan_points
+
+    face = None
+    if face_width is not None or face_height is not None:
+        if face_width is None or face_height is None:
+            raise InvalidInputError("--face-width and --face-height go together.")
+        face = (face_width, face_height)
+    if upr is not None or cutoff is not None:
+        extra = {"--cone-angle": cone_angle, "--defect-width": defect_width,
+                 "--defect-area": defect_area, "--accept-rate": accept_rate,
+                 "--defect-rate": defect_rate, "--target-probability": target,
+                 "--points": n_points,
+                 "--layout": layout, "--depth": depth, "--noise": noise,
+                 "--threshold": threshold, "--min-points": min_points}
+        given = [k for k, v in extra.items() if v is not None]
+        if given:
+            raise InvalidInputError(
+                f"the filter rule (--upr/--cutoff) takes no {', '.join(given)}."
+            )
+        result = filter_rule_points(feature, upr=upr, cutoff=cutoff, length=length,
+                                    face=face)
+        if as_json:
+            echo_json(result)
+        else:
+            click.echo(format_filter_plan(result))
+        return
+    result = plan_points(feature, cone_angle=cone_angle, defect_width=defect_width,
+                         length=length, defect_area=defect_area, face=face,
+                         defect_shape=defect_shape, accept_rate=accept_rate,
+                         defect_rate=defect_rate, target_probability=target,
+                         n_points=n_points, layout=layout, depth=depth, noise=noise,
+                         threshold=threshold, min_points=min_points)
+    if as_json:
+        echo_json(result)
+    else:
+        click.echo(format_plan(result))

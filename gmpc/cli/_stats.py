@@ -1,0 +1,62 @@
+"""``gmpc stats``: the mean of a column with its confidence interval."""
+
+from __future__ import annotations
+
+import math
+
+import click
+
+from ._common import echo_json
+
+
+def _end(x: float) -> str:
+    return "-inf" if x == -math.inf else ("+inf" if x == math.inf else f"{x:.10g}")
+
+
+def format_interval(path: str, column: str, iv) -> str:
+    """Human-readable summary of a MeanInterval."""
+    side = {"two_sided": "two-sided", "upper": "upper bound", "lower": "lower bound"}[iv.side]
+    lines = [f"{path}, column {column}: {iv.n} values"]
+
+    def row(label: str, value: str) -> None:
+        lines.append(f"  {label:<18}{value}")
+
+    row("mean", f"{iv.mean:.10g}")
+    row("std (n - 1)", f"{iv.std:.6g}")
+    row(f"{100 * iv.confidence:g}% {side}", f"t({iv.t_probability:g}, {iv.df}) = {iv.t:.4f}")
+    if iv.side == "two_sided":
+        row("interval", f"{_end(iv.low)} to {_end(iv.high)}  (mean +- {iv.half_width:.6g})")
+    elif iv.side == "upper":
+        row("bound", f"mu < {_end(iv.high)}")
+    else:
+        row("bound", f"mu > {_end(iv.low)}")
+    return "\n".join(lines)
+
+
+@click.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--column", "-c", required=True, help="The column to summarise (its header).")
+@click.option("--confidence", type=float, default=0.95, show_default=True,
+              help="Confidence level, strictly between 0 and 1.")
+@click.option("--side", type=click.Choice(("two-sided", "upper", "lower")),
+              default="two-sided", show_default=True,
+              help="A two-sided interval, or a one-sided upper or lower bound.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+def stats(file: str, column: str, confidence: float, side: str, as_json: bool) -> None:
+    """Mean of COLUMN in FILE with its Student-t confidence interval.
+
+    FILE is a CSV, TSV or whitespace table with a header row and optional # comments,
+    such as the thesis's tables in datasets/thesis/.
+    """
+    from ..io import read_table
+    from ..stats import mean_interval
+
+    values = read_table(file).column(column)
+    iv = mean_interval(values, confidence=confidence, side=side)
+    if as_json:
+        out = iv.to_dict()
+        out["file"] = file
+        out["column"] = column
+        echo_json(out)
+    else:
+        click.echo(format_interval(file, column, iv))
