@@ -263,5 +263,5 @@ def as_sample(values: Any, *, name: str = "data", min_size: int = 1) -> np.ndarr
     finite = np.isfinite(arr)
     if not finite.all():
         i = int(np.flatnonzero(~finite)[0])
-        raise InvalidInputError(f"{name} must be finite, but value {i} is {arr[i]!r}.")
+        raise InvalidInputError(f"{name} must be finite, but value {i} is {float(arr[i])!r}.")
     return arr

@@ -72,13 +72,24 @@ def _one_sided_interval(index: float, n: int, confidence: float) -> tuple[float,
     t_obs = 3.0 * math.sqrt(n) * index
     a = (1.0 - confidence) / 2.0
 
+    def cdf(nc: float) -> float:
+        value = float(_st.nct.cdf(t_obs, df, nc))
+        if not math.isfinite(value):  # scipy's cdf fails far in its upper tail
+            value = 1.0 - float(_st.nct.sf(t_obs, df, nc))
+        return value
+
     def nc_for(prob: float) -> float:
-        f = lambda nc: _st.nct.cdf(t_obs, df, nc) - prob  # noqa: E731
-        span = 10.0 + abs(t_obs)
+        f = lambda nc: cdf(nc) - prob  # noqa: E731
+        # the noncentral t's spread is about sqrt(1 + t^2/(2 df)); bracket by a few
+        span = 4.0 * math.sqrt(1.0 + t_obs * t_obs / (2.0 * df)) + 1.0
         lo, hi = t_obs - span, t_obs + span
-        while f(lo) < 0:
+        for _ in range(60):
+            if f(lo) >= 0:
+                break
             lo -= span
-        while f(hi) > 0:
+        for _ in range(60):
+            if f(hi) <= 0:
+                break
             hi += span
         return float(optimize.brentq(f, lo, hi, xtol=1e-12))
 
