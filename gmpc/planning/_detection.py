@@ -138,6 +138,7 @@ def make_spec(feature: str, *, cone_angle: float | None = None,
     geom = as_face(face)
     poly = defect_polygon(defect_area, defect_shape)
     placements = erode(geom, poly)
+    shapely.prepare(placements)  # it is intersected with every hit region
     if placements.is_empty or placements.area <= 0:
         raise InvalidInputError(
             f"a {defect_shape} defect of area {defect_area!r} does not fit on the face."

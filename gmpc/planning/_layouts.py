@@ -188,11 +188,19 @@ def _radical_inverse(i: np.ndarray, base: int) -> np.ndarray:
     return out
 
 
-def hammersley(n: int) -> np.ndarray:
-    """The n-point Hammersley set in the unit square: ((k + 1/2)/n, phi_2(k))."""
+def hammersley(n: int, *, centred: bool = False) -> np.ndarray:
+    """The n-point Hammersley set in the unit square: ((k + 1/2)/n, phi_2(k)).
+
+    phi_2 is the base-2 radical inverse (van der Corput). With ``centred=True`` the
+    second coordinate moves up half its finest dyadic step, 2^-(b+1) with 2^b >= n,
+    so that no point lies on the square's edge (as :func:`face_points` needs).
+    """
     n = check_int(n, name="n", minimum=1)
     k = np.arange(n)
-    return np.column_stack([(k + 0.5) / n, _radical_inverse(k, 2)])
+    y = _radical_inverse(k, 2)
+    if centred:
+        y = y + 0.5 ** (max(1, math.ceil(math.log2(n))) + 1)
+    return np.column_stack([(k + 0.5) / n, y])
 
 
 def halton(n: int, *, skip: int = 1) -> np.ndarray:
@@ -276,8 +284,8 @@ def face_points(face: Any, n: int, *, layout: str = "hammersley", margin: float 
     n : int
         Number of hits, >= 1.
     layout : {"hammersley", "halton", "random"}
-        ``"hammersley"``: the Hammersley set of the bounding box whose points on the
-        face number n (the set size is searched for; on a rectangle it is n);
+        ``"hammersley"``: the centred Hammersley set of the bounding box whose points
+        on the face number n (the set size is searched for; on a rectangle it is n);
         ``"halton"``: the first n Halton points of the bounding box that fall on the
         face; ``"random"``: n independent uniform points on the face.
     margin : float
@@ -317,7 +325,7 @@ def _hammersley_on(geom, n: int, lo: np.ndarray, span: np.ndarray, fill: float) 
     best = None
     # The count inside changes by small steps with the set size; search around the guess.
     for m in range(max(n, guess - 2 * int(math.sqrt(guess)) - 4), 4 * guess + 16):
-        pts = lo + span * hammersley(m)
+        pts = lo + span * hammersley(m, centred=True)
         pts = pts[_inside(geom, pts)]
         if pts.shape[0] == n:
             return pts

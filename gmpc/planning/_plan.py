@@ -131,6 +131,14 @@ def _law_text(spec: Spec, layout: str, model: HitModel) -> str:
     return text
 
 
+def _single_hit_share(spec: Spec) -> float:
+    if spec.feature == "circle":
+        return spec.fraction
+    if spec.feature == "line":
+        return min(1.0, spec.defect_width / (spec.length - spec.defect_width))
+    return min(1.0, spec.defect_area / spec.placements.area)
+
+
 def _search(p_of, lo: int, target: float, cap: int) -> int | None:
     """Smallest n >= lo with p_of(n) >= target, by doubling then bisection."""
     tol = 1e-12  # P equal to the target up to rounding meets it
@@ -311,7 +319,12 @@ def plan_points(feature: str = "circle", *, cone_angle: float | None = None,
                 "accept_rate with defect_rate."
             )
         cap = _MAX_POINTS[spec.feature]
-        found = _search(lambda n: evaluate(n)[0], fewest, target, cap)
+        # Union bound: P(N) <= N q c1, c1 the largest share of the defect's placements
+        # one hit can catch; so N >= target/(q c1), and beyond the cap means unreachable.
+        bound = target / (model.on_defect * _single_hit_share(spec)) * (1.0 - 1e-9)
+        start = max(fewest, math.ceil(bound)) if bound < cap else None
+        found = None if start is None else _search(lambda n: evaluate(n)[0], start,
+                                                   target, cap)
         if found is None:
             raise InvalidInputError(
                 f"no {layout} layout of up to {cap} points reaches detection probability "
