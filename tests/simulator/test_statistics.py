@@ -3,7 +3,7 @@
 Each check compares a sample variance with its prediction through the chi-square
 distribution (two-sided 99.9 % bounds), or a detection rate with a probability through
 the exact (Clopper-Pearson) binomial 99 % interval, so that a correct model fails
-about once in a thousand seeds and the seeds are fixed.
+rarely, and the seeds are fixed.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import pytest
 from scipy import stats
 
 import gmpc
+import gmpc.planning
 import gmpc.simulator as sim
 
 from ._helpers import circle_targets, probe_circle, run_file
@@ -84,25 +85,48 @@ def _detection_task(n, threshold):
     return task
 
 
-@pytest.mark.parametrize("n,theta", [(4, 30.0), (6, 40.0), (12, 20.0), (20, 18.0)])
-def test_detection_rate_of_a_localized_defect(n, theta):
-    # Thesis section 3.1.2: N equally spaced points detect a defect of cone angle
-    # theta with probability P = min(1, N theta / 360) when its position relative to
-    # the points is uniformly random. The planner (gmpc.planning) predicts the same;
-    # its branch was not merged here, so the thesis formula is the reference.
-    depth = 0.05
-    bore = {**BORE, "defects": [{"angle": theta, "depth": depth, "profile": "flat",
-                                 "at": "random"}]}
-    predicted = min(1.0, n * theta / 360.0)
-    runs = 400 if predicted < 1.0 else 100
-    mc = sim.monte_carlo(_detection_task(n, depth / 2), runs=runs, rng=1000 + n,
-                         setup=run_file(bore))
-    detected = int(mc.samples["value"].sum())
+def _check_rate(mc, predicted):
+    detected, runs = int(mc.samples["value"].sum()), mc.runs
     if predicted == 1.0:
         assert detected == runs
         return
     ci = stats.binomtest(detected, runs).proportion_ci(confidence_level=0.99)
     assert ci.low <= predicted <= ci.high, (detected / runs, predicted)
+
+
+@pytest.mark.parametrize("theta,target", [(30.0, 0.3), (20.0, 0.6), (40.0, 0.9),
+                                          (18.0, 1.0)])
+def test_detection_rate_at_the_planned_n_agrees_with_the_planner(theta, target):
+    # gmpc.planning (merged from its branch) plans N equally spaced points for a
+    # defect of cone angle theta; thesis section 3.1.2 gives its P = min(1, N theta/360)
+    # for a uniformly random defect position. The simulated bore carries such a defect
+    # ("at" = "random", flat profile, depth 0.05); a run detects it when a hit reads
+    # more than half the depth.
+    plan = gmpc.planning.plan_points("circle", cone_angle=theta, target_probability=target)
+    n = plan.n_points
+    assert plan.detection_probability == pytest.approx(min(1.0, n * theta / 360.0),
+                                                       rel=1e-12)
+    bore = {**BORE, "defects": [{"angle": theta, "depth": 0.05, "profile": "flat",
+                                 "at": "random"}]}
+    runs = 400 if plan.detection_probability < 1.0 else 100
+    mc = sim.monte_carlo(_detection_task(n, 0.025), runs=runs, rng=1000 + n,
+                         setup=run_file(bore))
+    _check_rate(mc, plan.detection_probability)
+
+
+def test_detection_through_probe_noise_agrees_with_the_planner():
+    # With probe noise sigma the planner's P = 1 - G(1 - q), q = Phi((depth -
+    # threshold)/sigma), G the generating function of the number of hits on the
+    # defect. Here depth = threshold = 4 sigma, so q = 1/2 and false alarms are rare
+    # (the planner's own false-alarm probability, 7e-4, is far inside the interval).
+    sigma, depth, threshold = 0.0125, 0.05, 0.05
+    plan = gmpc.planning.plan_points("circle", cone_angle=25.0, target_probability=0.6,
+                                     depth=depth, noise=sigma, threshold=threshold)
+    bore = {**BORE, "defects": [{"angle": 25.0, "depth": depth, "profile": "flat",
+                                 "at": "random"}]}
+    mc = sim.monte_carlo(_detection_task(plan.n_points, threshold), runs=400, rng=77,
+                         setup=run_file(bore, probe={"noise": sigma}))
+    _check_rate(mc, plan.detection_probability)
 
 
 def test_the_defect_escapes_between_points_when_narrower_than_the_spacing():
