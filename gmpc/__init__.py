@@ -74,11 +74,9 @@ __all__ = [
     "distance_point_plane",
     "distance_between_lines",
     "intersect_lines",
-<<<<<<< HEAD
     "chebyshev_lp",
     "solve_chebyshev_lp",
     "level_heights",
-=======
     "planning",
     "stats",
     "plan_points",
@@ -91,7 +89,6 @@ __all__ = [
     "Decision",
     "Verdict",
     "reference_interval",
->>>>>>> simulator
 ]
 
 # Planning and statistics load scipy.stats (about 0.6 s), so they are imported on first use.
