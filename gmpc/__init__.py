@@ -89,6 +89,9 @@ __all__ = [
     "Decision",
     "Verdict",
     "reference_interval",
+    "interpreter",
+    "load_program",
+    "run_program",
 ]
 
 # Planning and statistics load scipy.stats (about 0.6 s), so they are imported on first use.
@@ -105,11 +108,14 @@ _LAZY = {
     "Decision": "gmpc.stats",
     "Verdict": "gmpc.stats",
     "reference_interval": "gmpc.stats",
+    "interpreter": "gmpc.interpreter",
+    "load_program": "gmpc.interpreter",
+    "run_program": "gmpc.interpreter",
 }
 
 
 def __getattr__(name: str):
-    """Import the planning and statistics names on first use (PEP 562)."""
+    """Import the planning, statistics and interpreter names on first use (PEP 562)."""
     if name in _LAZY:
         import importlib
 
