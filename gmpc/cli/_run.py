@@ -113,6 +113,12 @@ def run(program: str, part: str | None, answers: dict[str, float], seed: int | N
     except ProgramError as exc:
         click.echo(_render_error(exc), err=True)
         raise click.exceptions.Exit(1) from None
+    for option, path in (("--report", report_path), ("--json", json_path),
+                         ("--table", table_path), ("--trace", trace_path)):
+        # Find a bad output path now, not after a long run.
+        if path is not None and not Path(path).resolve().parent.is_dir():
+            raise click.BadParameter(f"the folder of {path} does not exist.",
+                                     param_hint=option)
     machine, script, where = _machine(program, part, seed, dry_run)
     script.update(answers)
 
@@ -154,6 +160,11 @@ def run(program: str, part: str | None, answers: dict[str, float], seed: int | N
                        "complete.", err=True)
         click.echo(_render_error(exc), err=True)
         raise click.exceptions.Exit(1) from None
+    except KeyboardInterrupt:
+        on_print("=== RUN INTERRUPTED: THIS REPORT IS INCOMPLETE ===")
+        if report_path:
+            _write(report_path, "\n".join(lines) + "\n")
+        raise
     finally:
         if trace_file:
             trace_file.close()

@@ -26,19 +26,20 @@ from ._syntax import LOOP_INDEX, Arg, Neg, Num, Ref, Statement, Text
 
 __all__ = ["parse_avail"]
 
+# Leading blanks are folded into each token, so they cost no match of their own.
 _TOKEN = re.compile(
     r"""
      (?P<COMMENT>^[ \t]*![^\n]*)
-    |(?P<NL>\n)
-    |(?P<WS>[ \t\r\f\v]+)
-    |(?P<TEXT>\{[^}]*\})
-    |(?P<OPEN>\{)
-    |(?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?(?![A-Za-z0-9_.]))
-    |(?P<DWORD>\d+[A-Za-z_][A-Za-z0-9_]*)
-    |(?P<MALFORMED>\d[A-Za-z0-9_.]*)
-    |(?P<WORD>[A-Za-z_][A-Za-z0-9_]*)
-    |(?P<PUNCT>[=/;,.\-\[\]])
-    |(?P<BAD>.)
+    |[ \t\r\f\v]*
+     (?:(?P<NL>\n)
+       |(?P<WORD>[A-Za-z_][A-Za-z0-9_]*)
+       |(?P<PUNCT>[=/;,\-\[\]]|\.(?!\d))
+       |(?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?(?![A-Za-z0-9_.]))
+       |(?P<DWORD>\d+[A-Za-z_][A-Za-z0-9_]*)
+       |(?P<MALFORMED>\d[A-Za-z0-9_.]*)
+       |(?P<TEXT>\{[^}]*\})
+       |(?P<OPEN>\{)
+       |(?P<BAD>.))
     """,
     re.M | re.X,
 )
@@ -260,7 +261,7 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
 
     for m in _TOKEN.finditer(text):
         kind = m.lastgroup
-        if kind == "WS" or kind == "COMMENT":
+        if kind is None or kind == "COMMENT":
             continue
         if kind == "NL":
             if toks:
@@ -269,7 +270,7 @@ def parse_avail(source: SourceFile) -> tuple[list[Statement], list[Diagnostic]]:
             line += 1
             line_start = m.end()
             continue
-        start, stop = m.span()
+        start, stop = m.span(kind)
         value = text[start:stop]
         col = start - line_start + 1
         if kind == "TEXT":

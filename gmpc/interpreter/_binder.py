@@ -301,9 +301,10 @@ class _Binder:
     def structure(self) -> None:
         stack: list[tuple[str, int, str]] = []  # (what, statement index, role)
         loop_ids: list[int] = []
+        blocks: list[int] = []
         for i, st in enumerate(self.statements):
             cmd, guessed = self.resolve_command(st)
-            block = next((j for what, j, _ in reversed(stack) if what == "block"), None)
+            block = blocks[-1] if blocks else None
             self.ctx.append(_Ctx(tuple(loop_ids), block, cmd, guessed))
             if cmd is None:
                 continue
@@ -325,6 +326,7 @@ class _Binder:
                                         f"{opened.command} block of line {opened.line}; close "
                                         "that one with DONE/ first", st.command_span)
                 stack.append(("block", i, role))
+                blocks.append(i)
                 self.ctx[i].block = i
             elif role == "hits":
                 if block is None:
@@ -343,11 +345,13 @@ class _Binder:
                                             "first", st.command_span)
                         # Close the block anyway, so one mistake gives one error.
                         stack = [e for e in stack if e[1] != block]
+                        blocks.pop()
                     else:
                         self.error("E0303", "DONE/ has no GEOMETRIC/ or AUTO/CIR block to "
                                             "close", st.command_span)
                 else:
                     stack.pop()
+                    blocks.pop()
             elif role == "loop":
                 stack.append(("loop", i, role))
                 loop_ids.append(i)

@@ -425,7 +425,8 @@ class VM:
                 el = self.as_point(name, el)
         else:
             el = self.set_component(name, el, field, value, target)
-        self.emit("assign", name=f"{name}.{field}", value=value)
+        if self.trace is not None:
+            self.emit("assign", name=f"{name}.{field}", value=value)
         if self.axes:
             self.print_record(name, el, field, value)
 
@@ -491,7 +492,8 @@ class VM:
     def define_name(self, name: str, el: Element) -> None:
         """Store an element under a resolved name, then print it."""
         self.env[name] = el
-        self.emit("define", name=name, kind=el.kind)
+        if self.trace is not None:
+            self.emit("define", name=name, kind=el.kind)
         if self.axes:
             self.print_record(name, el, None, None)
 
@@ -529,7 +531,8 @@ class VM:
         rec = {"line": self.ins.stmt.line if self.ins else None, "name": name,
                "kind": el.kind, "values": values, "row": self.table_row()}
         self.printed.append(rec)
-        self.emit("print", name=name, values=values)
+        if self.trace is not None:
+            self.emit("print", name=name, values=values)
         if self.format == "USER":
             text = f"{name:<12}" + "".join(f"{_fmt(v):>14}" for v in values.values())
         else:
@@ -558,8 +561,9 @@ class VM:
         p = np.asarray(hit.point, dtype=float)
         c = np.asarray(hit.centre, dtype=float)
         n = np.asarray(hit.normal, dtype=float)
-        self.emit("hit", nominal=(nominal / self.k).tolist(), approach=approach.tolist(),
-                  point=(p / self.k).tolist())
+        if self.trace is not None:
+            self.emit("hit", nominal=(nominal / self.k).tolist(), approach=approach.tolist(),
+                      point=(p / self.k).tolist())
         return p, c, n
 
 
@@ -984,7 +988,8 @@ def h_move_to(vm: VM, ins: Instruction) -> None:
     x, y, z = (_finite(g(vm), w) for g, w in zip(ins.args, "xyz", strict=True))
     p = vm.to_machine(x, y, z)
     vm.machine.move_to(p)
-    vm.emit("move", to=[x, y, z])
+    if vm.trace is not None:
+        vm.emit("move", to=[x, y, z])
 
 
 def h_move_by(vm: VM, ins: Instruction) -> None:
@@ -993,7 +998,8 @@ def h_move_by(vm: VM, ins: Instruction) -> None:
                                                       strict=True)])
     p = np.asarray(vm.machine.position(), dtype=float) + vm.align.dir_to_machine(d * vm.k)
     vm.machine.move_to(p)
-    vm.emit("move", to=(vm.align.to_part(p) / vm.k).tolist())
+    if vm.trace is not None:
+        vm.emit("move", to=(vm.align.to_part(p) / vm.k).tolist())
 
 
 # --- printing and control -----------------------------------------------------------------

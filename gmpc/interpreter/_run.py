@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import gc
 import io
 import math
 import numbers
@@ -29,7 +31,26 @@ DIALECTS = {"avail": parse_avail}
 DEFAULT_MAX_STEPS = 100_000
 
 
+@contextlib.contextmanager
+def _collector_paused():
+    # The front end builds some ten small objects per statement that all stay alive
+    # until it returns, so the cyclic collector would only rescan them: for a
+    # 10 000-statement program it took 45% of parse(). They are collected as usual later.
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def _front_end(text: str, path: str | None, dialect: str):
+    with _collector_paused():
+        return _front_end_unpaused(text, path, dialect)
+
+
+def _front_end_unpaused(text: str, path: str | None, dialect: str):
     if not isinstance(text, str):
         raise InvalidInputError(f"text must be the program's source as a str, got "
                                 f"{type(text).__name__}.")

@@ -15,7 +15,10 @@ Run: ``PYTHONPATH=$PWD python tests/benchmarks/bench_interpreter.py``
 
 from __future__ import annotations
 
+import os
+import statistics
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -84,6 +87,17 @@ def machine_floor(n_points: int, machine: DryRunMachine) -> None:
         machine.probe(np.array([y, np.sin(y), 0.0]), approach, 0.5)
 
 
+def cpu_median(func, repeat: int = 5) -> float:
+    """Median CPU time of this process for one call (immune to other jobs' load)."""
+    func()
+    samples = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        func()
+        samples.append(time.process_time() - t0)
+    return statistics.median(samples)
+
+
 def main() -> None:
     from lark import Lark
 
@@ -95,36 +109,59 @@ def main() -> None:
                        propagate_positions=True)
     lark_parser.parse(text)  # check that the baseline grammar accepts the program
 
-    t_parse = median_time(lambda: parse(text), repeat=5, min_time=0.5)
-    t_run = median_time(lambda: run_program(program, DryRunMachine(units="inch")),
-                        repeat=5, min_time=0.5)
-    t_total = median_time(lambda: run_program(parse(text), DryRunMachine(units="inch")),
-                          repeat=5, min_time=0.5)
-    t_lark = median_time(lambda: lark_parser.parse(text), repeat=5, min_time=0.5)
-    t_floor = median_time(lambda: machine_floor(n_groups, DryRunMachine(units="inch")),
-                          repeat=5, min_time=0.5)
-    rate = n / t_total
-    rows = [
-        ["parse + check + lower (gmpc front end)", f"{t_parse * 1e3:.1f}",
-         f"{n / t_parse:,.0f}", ""],
-        ["parse only (lark LALR, same grammar): baseline", f"{t_lark * 1e3:.1f}",
-         f"{n / t_lark:,.0f}", f"gmpc front end {t_lark / t_parse:.1f}x faster"],
-        ["run on DryRunMachine", f"{t_run * 1e3:.1f}", f"{n / t_run:,.0f}", ""],
-        ["machine calls alone (1000 moves + 1000 probes): floor", f"{t_floor * 1e3:.1f}",
-         "", f"{t_floor / t_run:.0%} of the run time"],
-        ["**parse and run, total**", f"**{t_total * 1e3:.1f}**", f"**{rate:,.0f}**",
-         f"goal 20,000/s: {'met' if rate >= 20_000 else 'NOT met'} "
-         f"({rate / 20_000:.1f}x)"],
-    ]
+    def parse_only():
+        return parse(text)
+
+    def run_only():
+        return run_program(program, DryRunMachine(units="inch"))
+
+    def both():
+        return run_program(parse(text), DryRunMachine(units="inch"))
+
+    def lark_only():
+        return lark_parser.parse(text)
+
+    def floor():
+        return machine_floor(n_groups, DryRunMachine(units="inch"))
+
+    stages = [("parse + check + lower (gmpc front end)", parse_only),
+              ("parse only (lark LALR, same grammar): baseline", lark_only),
+              ("run on DryRunMachine", run_only),
+              ("machine calls alone (1000 moves + 1000 probes): floor", floor),
+              ("parse and run, total", both)]
+    wall = {name: median_time(f, repeat=5, min_time=0.5) for name, f in stages}
+    cpu = {name: cpu_median(f) for name, f in stages}
+    names = [name for name, _ in stages]
+    rows = []
+    for name in names:
+        w, c = wall[name], cpu[name]
+        rate_w = f"{n / w:,.0f}" if "floor" not in name else ""
+        rate_c = f"{n / c:,.0f}" if "floor" not in name else ""
+        rows.append([name, f"{w * 1e3:.1f}", rate_w, f"{c * 1e3:.1f}", rate_c])
+    rows[-1] = [f"**{cell}**" if cell else cell for cell in rows[-1]]
+    total_c, total_w = cpu[names[-1]], wall[names[-1]]
+    verdict = (f"Parse and run together: {n / total_c:,.0f} statements per second of CPU time "
+               f"({n / total_c / 20_000:.1f} times the goal of 20 000), "
+               f"{n / total_w:,.0f} per second of wall time on the loaded machine. The gmpc "
+               f"front end parses, checks and lowers {cpu[names[1]] / cpu[names[0]]:.1f} "
+               "times faster (CPU time) than lark merely parses the same text; the machine "
+               "calls take "
+               f"{cpu[names[3]] / cpu[names[2]]:.0%} of the run.")
     body = "\n".join([
         "## Interpreter: a 10 000-statement program on the dry-run machine",
         "",
         f"`tests/benchmarks/bench_interpreter.py`. The program has {n:,} statements in "
         "groups of ten (arithmetic, a move, a measured point, a printed distance, a "
-        "test and a label); every statement runs once. Medians of 5 samples; the machine "
-        "is shared with other jobs, so the absolute times are noisy.",
+        "test and a label); every statement runs once. Each time is the median of 5 "
+        "samples, of wall time and of this process's CPU time. The machine is shared with "
+        f"other jobs (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores when "
+        "this was measured), so wall times read high and vary from run to run; CPU times "
+        "measure gmpc's own work.",
         "",
-        markdown_table(["stage", "median time (ms)", "statements / s", "comparison"], rows),
+        markdown_table(["stage", "wall time (ms)", "statements / s (wall)",
+                        "CPU time (ms)", "statements / s (CPU)"], rows),
+        "",
+        verdict,
         "",
         f"Measured on {machine_line()}.",
     ])

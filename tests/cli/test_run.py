@@ -123,6 +123,13 @@ def test_bad_answers_and_missing_files_are_one_line_errors(prog, tmp_path):
         res.output
 
 
+def test_a_bad_output_folder_is_reported_before_running(prog, tmp_path):
+    res = invoke("run", prog, "--dry-run", "--answer", "N.SC2=1", "--report",
+                 tmp_path / "nowhere" / "r.txt")
+    assert res.exit_code == 2 and "--report" in res.output
+    assert "does not exist" in res.output and "RESULTS" not in res.output
+
+
 def test_max_steps(prog):
     res = invoke("run", prog, "--dry-run", "--answer", "N.SC2=1000", "--max-steps", "50")
     assert res.exit_code == 1 and "error[E0405]" in res.stderr

@@ -540,3 +540,18 @@ def test_surface_not_found_names_the_line():
                         "C = AUTO/CIR; TOP,IC,4,0,0,-0.2,1,0,360\nDONE/;", m)
     assert (err.code, err.line) == ("E0403", 4)
     assert err.message.startswith("AUTO/CIR: no surface within 0.5")
+
+
+def test_parse_leaves_the_garbage_collector_as_it_found_it():
+    import gc
+
+    assert gc.isenabled()
+    parse("X.SC1 = CALCULATION/COPY; 1")
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        with pytest.raises(Exception):  # noqa: B017 - any error; the state is the point
+            parse("X.SC1 = CALCULATION/COPY;")
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
