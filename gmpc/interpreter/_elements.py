@@ -307,47 +307,40 @@ def project(el: Element, onto: Element) -> np.ndarray:
     return onto.point + float((p - onto.point) @ onto.direction) * onto.direction
 
 
-def distance_2d(a: Element, b: Element, normal: np.ndarray,
-                x_hint: np.ndarray) -> tuple[float, np.ndarray]:
+def distance_2d(a: Element, b: Element, normal: np.ndarray) -> tuple[float, np.ndarray]:
     """Distance between points and lines seen along `normal`, and the separation vector.
 
-    The vector runs from `a` to `b` in the projection plane: point to point, point to
-    its foot on a line, or line to line across their (mean) common perpendicular.
+    Everything is projected onto the plane through the origin perpendicular to
+    `normal`. The vector runs from `a` to `b`: point to point, point to its foot on a
+    line, or line to line across their (mean) common perpendicular.
     """
-    u, v = plane_basis(normal, x_hint)
-
-    def flat(p: np.ndarray) -> np.ndarray:
-        return np.array([p @ u, p @ v])
-
-    def back(w: np.ndarray) -> np.ndarray:
-        return w[0] * u + w[1] * v
+    def flat(v: np.ndarray) -> np.ndarray:
+        return v - float(v @ normal) * normal
 
     a_line, b_line = isinstance(a, Line), isinstance(b, Line)
     if not a_line and not b_line:
-        w = flat(position_of(b)) - flat(position_of(a))
-        return float(math.hypot(w[0], w[1])), back(w)
+        w = flat(position_of(b) - position_of(a))
+        return math.sqrt(float(w @ w)), w
     if a_line and b_line:
-        pa, pb = flat(a.point), flat(a.point + a.direction)
-        qa, qb = flat(b.point), flat(b.point + b.direction)
-        da, db = pb - pa, qb - qa
+        da, db = flat(a.direction), flat(b.direction)
         if min(float(da @ da), float(db @ db)) < 1e-24:
             raise DegenerateGeometryError("a line is perpendicular to the projection plane.")
+        pa, qa = flat(a.point), flat(b.point)
         dist = distance_between_lines((pa, da), (qa, db))
-        da = da / math.sqrt(float(da @ da))
+        da = _unit(da)
         w = qa - pa
         w = w - float(w @ da) * da
-        norm = math.hypot(w[0], w[1])
+        norm = math.sqrt(float(w @ w))
         w = w * (dist / norm) if norm > 0 else w
-        return float(dist), back(w)
+        return float(dist), w
     line, point, sign = (a, b, 1.0) if a_line else (b, a, -1.0)
-    p0, p1 = flat(line.point), flat(line.point + line.direction)
-    d = p1 - p0
+    d = flat(line.direction)
     if float(d @ d) < 1e-24:
         raise DegenerateGeometryError("the line is perpendicular to the projection plane.")
-    d = d / math.sqrt(float(d @ d))
-    q = flat(position_of(point))
-    w = (q - p0) - float((q - p0) @ d) * d
-    return float(math.hypot(w[0], w[1])), back(sign * w)
+    d = _unit(d)
+    w = flat(position_of(point) - line.point)
+    w = w - float(w @ d) * d
+    return math.sqrt(float(w @ w)), sign * w
 
 
 def angle_between_elements(a: Element, b: Element) -> float:

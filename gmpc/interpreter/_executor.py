@@ -549,6 +549,9 @@ class VM:
 
     def hits_from(self, hits: list) -> HitSet:
         """Stack collected hits."""
+        if len(hits) == 1:
+            p, c, n = hits[0]
+            return HitSet(p.reshape(1, 3), c.reshape(1, 3), n.reshape(1, 3))
         pts = np.array([h[0] for h in hits], dtype=float).reshape(-1, 3)
         ctr = np.array([h[1] for h in hits], dtype=float).reshape(-1, 3)
         nrm = np.array([h[2] for h in hits], dtype=float).reshape(-1, 3)
@@ -902,7 +905,7 @@ def h_distance(vm: VM, ins: Instruction) -> None:
         normal = vm.feature(ins.args[2], ("PLANE",), "projection plane").normal
     else:
         normal = vm.align.rot[:, 2]
-    value, vector = distance_2d(a, b, normal, vm.align.rot[:, 0])
+    value, vector = distance_2d(a, b, normal)
     vm.define(ins.target, Distance(value, vector))
 
 
