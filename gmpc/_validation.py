@@ -116,15 +116,9 @@ def as_points(
 
 def count_distinct(points: np.ndarray, *, at_least: int | None = None) -> int:
     """Count the distinct rows of `points`, stopping early once `at_least` are found."""
-    n = points.shape[0]
-    if at_least is not None and n > 4 * at_least:
-        # Cheap path for big inputs: a few distinct rows are usually found at once.
-        first = points[0]
-        others = np.flatnonzero(np.any(points != first, axis=1))
-        if others.size == 0:
-            return 1
-        sample = points[np.unique(np.concatenate(([0], others[: 4 * at_least])))]
-        found = np.unique(sample, axis=0).shape[0]
+    if at_least is not None and points.shape[0] > 64:
+        # Cheap path for big inputs: the first rows are usually distinct enough.
+        found = np.unique(points[:64], axis=0).shape[0]
         if found >= at_least:
             return found
     return int(np.unique(points, axis=0).shape[0])

@@ -15,12 +15,15 @@ from ._numerics import (
     arc_coverage,
     centre_and_scale,
     column_condition,
+    condition_normal,
     covariance,
+    covariance_normal,
     gauss_newton,
     is_stationary,
     orient_along,
     orient_largest_positive,
     principal_axes,
+    stationary_normal,
 )
 from ._results import CircleFit, CylinderFit, LineFit, PlaneFit, SphereFit
 
@@ -132,30 +135,98 @@ def plane_least_squares(points: np.ndarray) -> PlaneFit:
     )
 
 
-def _kasa(q: np.ndarray) -> np.ndarray:
-    """Algebraic (Kasa) circle or sphere in scaled coordinates, as a starting point."""
-    a = np.column_stack([q, np.ones(q.shape[0])])
-    b = np.einsum("ij,ij->i", q, q)
-    sol = np.linalg.lstsq(a, b, rcond=None)[0]
+def _kasa(cols: list[np.ndarray]) -> np.ndarray:
+    """Algebraic (Kasa) circle or sphere in centred, scaled coordinates: a start point.
+
+    In these coordinates the normal equations are well conditioned, and forming them
+    from sums costs one pass over the data.
+    """
+    n = cols[0].shape[0]
+    d = len(cols)
+    b = cols[0] * cols[0]
+    for c in cols[1:]:
+        b = b + c * c
+    a = np.empty((d + 1, d + 1))
+    rhs = np.empty(d + 1)
+    for i in range(d):
+        for j in range(i, d):
+            a[i, j] = a[j, i] = float(cols[i] @ cols[j])
+        a[i, d] = a[d, i] = float(cols[i].sum())
+        rhs[i] = float(cols[i] @ b)
+    a[d, d] = n
+    rhs[d] = float(b.sum())
+    try:
+        sol = np.linalg.solve(a, rhs)
+    except np.linalg.LinAlgError:
+        sol = np.linalg.lstsq(a, rhs, rcond=None)[0]
     c = sol[:-1] / 2.0
     r2 = sol[-1] + float(c @ c)
     return np.concatenate([c, [math.sqrt(max(r2, 1e-300))]])
 
 
-def _radial(q: np.ndarray, x: np.ndarray):
-    diff = q - x[:-1]
-    rho = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-    safe = np.where(rho == 0, 1.0, rho)
-    jac = np.empty((q.shape[0], x.shape[0]))
-    jac[:, :-1] = -diff / safe[:, None]
-    jac[:, -1] = -1.0
-    return rho - x[-1], jac
+class _Radial:
+    """Residuals rho_i - R of points about a centre, with their normal equations.
+
+    The Jacobian is J = [-u, -1] with u the unit vectors from the centre; J^T J and
+    J^T r are accumulated from dot products of contiguous columns.
+    """
+
+    def __init__(self, cols: list[np.ndarray]):
+        self.cols = cols
+        self.n = cols[0].shape[0]
+        self.d = len(cols)
+
+    def _units(self, x: np.ndarray):
+        diffs = [c - x[k] for k, c in enumerate(self.cols)]
+        rho2 = diffs[0] * diffs[0]
+        for dk in diffs[1:]:
+            rho2 += dk * dk
+        rho = np.sqrt(rho2)
+        inv = np.divide(1.0, rho, out=np.zeros_like(rho), where=rho > 0)
+        units = [dk * inv for dk in diffs]
+        return rho - x[-1], units
+
+    def __call__(self, x: np.ndarray):
+        r, u = self._units(x)
+        d = self.d
+        a = np.empty((d + 1, d + 1))
+        g = np.empty(d + 1)
+        for i in range(d):
+            for j in range(i, d):
+                a[i, j] = a[j, i] = float(u[i] @ u[j])
+            a[i, d] = a[d, i] = float(u[i].sum())
+            g[i] = -float(u[i] @ r)
+        a[d, d] = self.n
+        g[d] = -float(r.sum())
+        return r, a, g
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        _, u = self._units(x)
+        return np.column_stack([-uk for uk in u] + [-np.ones(self.n)])
+
+
+def _radial_fit(centroid: np.ndarray, scale: float, q: np.ndarray, *, what: str):
+    """Least-squares circle (2-D) or sphere (3-D) of centred, scaled points `q`.
+
+    Returns (centre, radius, residuals, A, g, iterations, scale) in input units,
+    where A and g are J^T J and J^T r at the solution.
+    """
+    cols = [np.ascontiguousarray(q[:, k]) for k in range(q.shape[1])]
+    model = _Radial(cols)
+    x, r, a, g, iters = gauss_newton(model, _kasa(cols), jac=model.jacobian, what=what)
+    centre = centroid + scale * x[:-1]
+    radius = float(scale * x[-1])
+    resid = scale * r
+    # Residuals scale with the data; the centre and radius columns of J do not.
+    g = scale * g
+    return centre, radius, resid, a, g, iters, scale
 
 
 def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
-    """Least-squares circle of 2-D points; returns (centre, radius, residuals, J, iters).
+    """Least-squares circle of 2-D points.
 
-    J is in the input units with columns (centre_1, centre_2, radius).
+    Returns (centre, radius, residuals, A, g, iterations, scale), with A = J^T J and
+    g = J^T r in input units for the parameters (centre_1, centre_2, radius).
     """
     centroid, scale, q = centre_and_scale(uv)
     s, _ = principal_axes(q)
@@ -163,12 +234,7 @@ def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
         raise DegenerateGeometryError(
             "points are collinear; a circle needs points that are not all on one line."
         )
-    x0 = _kasa(q)
-    x, _, _, iters = gauss_newton(lambda x: _radial(q, x), x0, what=what)
-    centre = centroid + scale * x[:2]
-    radius = scale * x[2]
-    resid, jac = _radial(uv - centroid, np.concatenate([scale * x[:2], [radius]]))
-    return centre, radius, resid, jac, iters, scale
+    return _radial_fit(centroid, scale, q, what=what)
 
 
 def circle_least_squares(points: np.ndarray) -> CircleFit:
@@ -183,7 +249,7 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
         e1 = vt[0]
         e2 = np.cross(normal, e1)
         uv = np.column_stack([(points - pc) @ e1, (points - pc) @ e2])
-    centre2, radius, resid, jac, iters, scale = circle2d_core(uv)
+    centre2, radius, resid, a, g, iters, scale = circle2d_core(uv)
     if d == 2:
         centre = centre2
     else:
@@ -205,11 +271,11 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
         deviations=resid,
         rms=math.sqrt(float(resid @ resid) / n),
         arc_coverage=arc_coverage(angles),
-        covariance=covariance(jac, resid, 3),
+        covariance=covariance_normal(a, resid, 3),
         parameter_names=names,
-        condition_number=column_condition(jac),
+        condition_number=condition_normal(a),
         iterations=iters,
-        certified=is_stationary(jac, resid, scale),
+        certified=stationary_normal(a, g, resid, scale),
     )
 
 
@@ -226,11 +292,8 @@ def sphere_least_squares(points: np.ndarray) -> SphereFit:
         raise DegenerateGeometryError(
             "points are coplanar; a sphere needs points that do not all lie in one plane."
         )
-    x0 = _kasa(q)
-    x, _, _, iters = gauss_newton(lambda x: _radial(q, x), x0, what="sphere fit")
-    centre = centroid + scale * x[:3]
-    radius = float(scale * x[3])
-    resid, jac = _radial(points - centroid, np.concatenate([scale * x[:3], [radius]]))
+    centre, radius, resid, a, g, iters, scale = _radial_fit(centroid, scale, q,
+                                                            what="sphere fit")
     return SphereFit(
         method="least_squares",
         algorithm="gauss-newton",
@@ -242,11 +305,11 @@ def sphere_least_squares(points: np.ndarray) -> SphereFit:
         form_error=float(resid.max() - resid.min()),
         deviations=resid,
         rms=math.sqrt(float(resid @ resid) / n),
-        covariance=covariance(jac, resid, 4),
+        covariance=covariance_normal(a, resid, 4),
         parameter_names=("center_x", "center_y", "center_z", "radius"),
-        condition_number=column_condition(jac),
+        condition_number=condition_normal(a),
         iterations=iters,
-        certified=is_stationary(jac, resid, scale),
+        certified=stationary_normal(a, g, resid, scale),
     )
 
 

@@ -19,8 +19,11 @@ __all__ = [
     "orient_along",
     "gauss_newton",
     "is_stationary",
+    "stationary_normal",
     "column_condition",
+    "condition_normal",
     "covariance",
+    "covariance_normal",
     "arc_coverage",
 ]
 
@@ -35,12 +38,15 @@ def centre_and_scale(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]
     # Averaging offsets from one data point keeps the centroid's rounding error
     # relative to the spread of the data rather than to its distance from the origin.
     ref = points[0]
-    centroid = ref + (points - ref).mean(axis=0)
-    q = points - centroid
+    q = points - ref
+    shift = q.mean(axis=0)
+    q -= shift
+    centroid = ref + shift
     scale = math.sqrt(float(np.einsum("ij,ij->", q, q)) / points.shape[0])
     if scale == 0.0:
         scale = 1.0
-    return centroid, scale, q / scale
+    q /= scale
+    return centroid, scale, q
 
 
 def principal_axes(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -70,65 +76,83 @@ def orient_along(v: np.ndarray, ref: np.ndarray) -> np.ndarray:
     return -v if d < 0 else v
 
 
-def covariance(jac: np.ndarray, resid: np.ndarray, n_params: int) -> np.ndarray | None:
-    """sigma^2 (J^T J)^-1 with sigma^2 = |r|^2 / (n - p); None without degrees of freedom."""
+def covariance_normal(a: np.ndarray, resid: np.ndarray, n_params: int) -> np.ndarray | None:
+    """sigma^2 A^-1 for A = J^T J, sigma^2 = |r|^2 / (n - p); None without degrees of freedom."""
     dof = resid.shape[0] - n_params
     if dof <= 0:
         return None
     sigma2 = float(resid @ resid) / dof
-    jtj = jac.T @ jac
     try:
-        inv = np.linalg.inv(jtj)
+        inv = np.linalg.inv(a)
     except np.linalg.LinAlgError:
         return None
     return sigma2 * inv
 
 
-def column_condition(jac: np.ndarray) -> float:
-    """Condition number of `jac` after scaling each column to unit norm."""
-    norms = np.sqrt(np.einsum("ij,ij->j", jac, jac))
+def covariance(jac: np.ndarray, resid: np.ndarray, n_params: int) -> np.ndarray | None:
+    """sigma^2 (J^T J)^-1 with sigma^2 = |r|^2 / (n - p); None without degrees of freedom."""
+    return covariance_normal(jac.T @ jac, resid, n_params)
+
+
+def condition_normal(a: np.ndarray) -> float:
+    """Condition number of J (columns scaled to unit norm), from A = J^T J."""
+    norms = np.sqrt(np.diag(a)).copy()
     norms[norms == 0] = 1.0
-    gram = (jac.T @ jac) / np.outer(norms, norms)
-    w = np.linalg.eigvalsh(gram)
+    w = np.linalg.eigvalsh(a / np.outer(norms, norms))
     if w[0] <= 0:
         return math.inf
     return math.sqrt(w[-1] / w[0])
 
 
-def is_stationary(jac: np.ndarray, resid: np.ndarray, scale: float = 1.0) -> bool:
-    """Check the least-squares optimality condition J^T r = 0 to rounding.
+def column_condition(jac: np.ndarray) -> float:
+    """Condition number of `jac` after scaling each column to unit norm."""
+    return condition_normal(jac.T @ jac)
 
-    Each component of J^T r is compared with what rounding of the residuals (about
+
+def stationary_normal(a: np.ndarray, g: np.ndarray, resid: np.ndarray,
+                      scale: float = 1.0) -> bool:
+    """Check J^T r = 0 to rounding, given A = J^T J and g = J^T r.
+
+    Each component of g is compared with what rounding of the residuals (about
     eps * scale each) can produce, and with a 1e-9 cosine between r and the column.
     """
     n = resid.shape[0]
-    g = np.abs(jac.T @ resid)
-    cn = np.sqrt(np.einsum("ij,ij->j", jac, jac))
+    cn = np.sqrt(np.diag(a))
     rn = math.sqrt(float(resid @ resid))
     bound = cn * (1e-9 * rn + 64.0 * EPS * scale * math.sqrt(n))
-    return bool(np.all(g <= bound))
+    return bool(np.all(np.abs(g) <= bound))
+
+
+def is_stationary(jac: np.ndarray, resid: np.ndarray, scale: float = 1.0) -> bool:
+    """Check the least-squares optimality condition J^T r = 0 to rounding."""
+    return stationary_normal(jac.T @ jac, jac.T @ resid, resid, scale)
 
 
 def gauss_newton(
-    fun: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    fun: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]],
     x0: np.ndarray,
     *,
+    jac: Callable[[np.ndarray], np.ndarray] | None = None,
     max_iter: int = 200,
     what: str = "fit",
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """Minimise |r(x)|^2 by Gauss-Newton with Levenberg-Marquardt safeguarding.
 
     Parameters
     ----------
     fun : callable
-        ``fun(x) -> (r, J)``, the residuals and their Jacobian.
+        ``fun(x) -> (r, A, g)``: the residuals, A = J^T J and g = J^T r. Working
+        with the normal equations keeps each iteration to a few passes over the data.
     x0 : numpy.ndarray
         Starting point, in well-scaled coordinates.
+    jac : callable, optional
+        ``jac(x) -> J``, used for a QR step when A is too poorly conditioned for
+        the normal equations.
 
     Returns
     -------
-    x, r, J, iterations
-        The solution, with the residuals and Jacobian there.
+    x, r, A, g, iterations
+        The solution, with the residuals and normal equations there.
 
     Raises
     ------
@@ -136,46 +160,70 @@ def gauss_newton(
         If the steps have not shrunk to rounding level after `max_iter` iterations.
     """
     x = np.array(x0, dtype=np.float64)
-    r, jac = fun(x)
+    r, a, g = fun(x)
     cost = float(r @ r)
     lam = 0.0
     tol = 8.0 * EPS
     for it in range(1, max_iter + 1):
-        g = jac.T @ r
-        a = jac.T @ jac
-        diag = np.diag(a).copy()
-        diag[diag == 0] = 1.0
-        step = _solve_step(jac, r, a, g, lam, diag)
+        step = _solve_step(a, g, lam, x, r, jac)
         size = float(np.linalg.norm(step))
-        xsize = 1.0 + float(np.linalg.norm(x))
-        small = size <= tol * xsize
-        # Near the minimum the cost cannot see the step (its rounding noise, from the
-        # cancellation in each residual, is far larger than the decrease), but the
-        # Gauss-Newton step is still exact: trust it when it is tiny.
-        local = lam == 0.0 and size <= 1e-8 * xsize
+        if size <= tol * (1.0 + float(np.linalg.norm(x))):
+            return x, r, a, g, it
+        # Gauss-Newton's predicted decrease of the cost; once it is a tiny part of
+        # the cost, the cost's own rounding noise (from the cancellation inside each
+        # residual) can exceed it, so comparing costs would reject exact steps.
+        pred = -float(g @ step) if lam == 0.0 else math.inf
+        if pred <= 1e-6 * cost:
+            return _polish(fun, jac, x, r, a, g, step, it, max_iter, what)
         xn = x + step
-        rn, jn = fun(xn)
+        rn, an, gn = fun(xn)
         cn = float(rn @ rn)
-        if np.isfinite(cn) and (local or cn <= cost * (1.0 + 4.0 * EPS) + 1e-300):
-            x, r, jac = xn, rn, jn
+        if np.isfinite(cn) and cn <= cost * (1.0 + 4.0 * EPS) + 1e-300:
+            x, r, a, g = xn, rn, an, gn
             cost = cn
             lam = 0.0 if lam < 1e-12 else lam / 10.0
-            if small:
-                return x, r, jac, it
         else:
-            if small:
-                return x, r, jac, it
             lam = 1e-6 if lam == 0.0 else lam * 10.0
             if lam > 1e12:
                 # No descent direction left: at a minimum to rounding.
-                return x, r, jac, it
+                return x, r, a, g, it
     raise ConvergenceError(
         f"the least-squares {what} did not converge in {max_iter} iterations.",
         partial=x,
     )
 
 
-def _solve_step(jac, r, a, g, lam, diag):
+def _polish(fun, jac, x, r, a, g, step, it, max_iter, what):
+    """Plain Gauss-Newton steps inside the quadratic basin, down to rounding level.
+
+    The steps shrink quadratically until rounding noise in the residuals takes
+    over; the iterate whose outgoing step is smallest is returned.
+    """
+    prev = float(np.linalg.norm(step))
+    best = (prev, x, r, a, g)
+    tol = 8.0 * EPS
+    while True:
+        if it >= max_iter:
+            raise ConvergenceError(
+                f"the least-squares {what} did not converge in {max_iter} iterations.",
+                partial=x,
+            )
+        it += 1
+        x = x + step
+        r, a, g = fun(x)
+        step = _solve_step(a, g, 0.0, x, r, jac)
+        size = float(np.linalg.norm(step))
+        if size < best[0]:
+            best = (size, x, r, a, g)
+        if size <= tol * (1.0 + float(np.linalg.norm(x))) or size > 0.5 * prev:
+            # Converged, or the steps stopped halving: the rounding floor.
+            break
+        prev = size
+    _, x, r, a, g = best
+    return x, r, a, g, it
+
+
+def _solve_step(a, g, lam, x, r, jac):
     if lam == 0.0:
         w = np.linalg.eigvalsh(a)
         if w[0] > 1e-10 * w[-1]:
@@ -183,8 +231,12 @@ def _solve_step(jac, r, a, g, lam, diag):
                 return np.linalg.solve(a, -g)
             except np.linalg.LinAlgError:
                 pass
-        # Poorly conditioned normal equations: use QR on J itself.
-        return np.linalg.lstsq(jac, -r, rcond=None)[0]
+        if jac is not None:
+            # Poorly conditioned normal equations: use QR on J itself.
+            return np.linalg.lstsq(jac(x), -r, rcond=None)[0]
+        return np.linalg.lstsq(a, -g, rcond=None)[0]
+    diag = np.diag(a).copy()
+    diag[diag == 0] = 1.0
     return np.linalg.solve(a + lam * np.diag(diag), -g)
 
 
