@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import click
 
+from .. import __version__
 from ._common import GmpcGroup
 
 __all__ = ["main", "cli"]
@@ -22,7 +23,7 @@ _COMMANDS: dict[str, tuple[str, str]] = {
              context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("-v", "--verbose", is_flag=True,
               help="Show full tracebacks for errors (for bug reports).")
-@click.version_option(package_name="gmpc", prog_name="gmpc")
+@click.version_option(version=__version__, prog_name="gmpc")
 @click.pass_context
 def cli(ctx: click.Context, verbose: bool) -> None:
     """gmpc: plan CMM inspections, evaluate form tolerances, decide acceptance."""

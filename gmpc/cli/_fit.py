@@ -9,7 +9,8 @@ import numpy as np
 
 from ._common import echo_json
 
-_FEATURES = ("line", "plane", "circle", "sphere", "cylinder")
+_FEATURES = ("line", "plane", "circle", "sphere", "cylinder", "rectangle")
+_EDGES = ("front", "left", "back", "right")
 
 
 def _parse_columns(text: str | None) -> tuple[int, ...] | None:
@@ -73,6 +74,51 @@ def format_fit(feature: str, fit) -> str:
     return "\n".join(lines)
 
 
+def _rectangle(file: str):
+    from ..errors import InvalidInputError
+    from ..geometry import evaluate_rectangle
+    from ..io import read_table
+
+    table = read_table(file)
+    for col in ("edge", "x", "y"):
+        if col not in table.names:
+            raise InvalidInputError(
+                f"{file}: a rectangle file needs the columns edge, x, y; "
+                f"got {', '.join(table.names)}."
+            )
+    edges = [e.strip().lower() for e in table.text_column("edge")]
+    x, y = table.column("x"), table.column("y")
+    for edge, line in zip(edges, table.lines, strict=True):
+        if edge not in _EDGES:
+            raise InvalidInputError(
+                f"{file}, line {line}: edge {edge!r} must be one of "
+                f"{', '.join(_EDGES)}."
+            )
+    pts = {e: np.column_stack([x, y])[[k == e for k in edges]] for e in _EDGES}
+    for e, p in pts.items():
+        if len(p) < 2:
+            raise InvalidInputError(
+                f"{file}: the {e} edge needs at least 2 points, got {len(p)}."
+            )
+    return evaluate_rectangle(pts["front"], pts["left"], pts["back"], pts["right"])
+
+
+def format_rectangle(res) -> str:
+    """Human-readable summary of a rectangle evaluation."""
+    lines = ["rectangle (thesis Appendix A names; front edge = X axis)"]
+    for name in ("origin", "sec", "nec", "nwc"):
+        lines.append(f"  {name.upper():<18}{_fmt_vec(getattr(res, name))}")
+    lines.append(f"  {'DIAG1 ORIGIN-NEC':<18}{res.diagonal_1:.7f}")
+    lines.append(f"  {'DIAG2 NWC-SEC':<18}{res.diagonal_2:.7f}")
+    lines.append(f"  {'WIDTH':<18}{res.width:.7f}")
+    lines.append(f"  {'LENGTH':<18}{res.length:.7f}")
+    lines.append(f"  {'SEA':<18}{res.sea_deg:.7f} deg")
+    lines.append(f"  {'SWA':<18}{res.swa_deg:.7f} deg")
+    sq = ", ".join(f"{v:+.5f}" for v in res.squareness_deg)
+    lines.append(f"  {'squareness':<18}{sq} deg (ORIGIN, SEC, NEC, NWC)")
+    return "\n".join(lines)
+
+
 @click.command()
 @click.argument("feature", type=click.Choice(_FEATURES))
 @click.argument("file", type=click.Path(dir_okay=False))
@@ -85,10 +131,22 @@ def fit(feature: str, file: str, method: str, columns: str | None, as_json: bool
     """Fit FEATURE to the points in FILE.
 
     FILE is CSV, TSV or whitespace text (an optional header row, # comments) or a
-    .npy array, one point per row.
+    .npy array, one point per row. For `rectangle`, FILE is a table with the
+    columns edge (front, left, back or right), x and y: the edge points measured
+    in the part's plane (thesis Appendix A).
     """
     from .. import geometry
     from ..io import read_points
+
+    if feature == "rectangle":
+        res = _rectangle(file)
+        if as_json:
+            out = res.to_dict()
+            out["feature"] = feature
+            echo_json(out)
+        else:
+            click.echo(format_rectangle(res))
+        return
 
     points = read_points(file, columns=_parse_columns(columns))
     func = getattr(geometry, f"fit_{feature}")

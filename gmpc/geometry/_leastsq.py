@@ -340,48 +340,57 @@ def _cylinder_resid(q: np.ndarray, x: np.ndarray):
     return rho - r, jac
 
 
-def _cylinder_from_axis(q: np.ndarray, axis: np.ndarray, max_rounds: int = 100):
+def _cylinder_frame_update(origin, rot, step):
+    """Move the axis by a step (x0, y0, a, b) given in the current frame."""
+    axis_local = np.array([step[2], step[3], 1.0])
+    axis_local /= np.linalg.norm(axis_local)
+    new_origin = origin + rot.T @ np.array([step[0], step[1], 0.0])
+    return new_origin, _rotation_to_z(rot.T @ axis_local)
+
+
+def _cylinder_from_axis(q: np.ndarray, axis: np.ndarray, max_rounds: int = 200):
+    """Gauss-Newton on (x0, y0, a, b, R), re-aligning the frame after every step."""
     rot = _rotation_to_z(axis)
     origin = np.zeros(3)
-    total_iters = 0
-    r0 = None
-    for _ in range(max_rounds):
+    local = q @ rot.T
+    radius = float(np.mean(np.hypot(local[:, 0], local[:, 1])))
+    prev_local = math.inf
+    rounds = 0
+    while rounds < max_rounds:
+        rounds += 1
         local = (q - origin) @ rot.T
-        if r0 is None:
-            r0 = float(np.mean(np.hypot(local[:, 0], local[:, 1])))
-            x = np.array([0.0, 0.0, 0.0, 0.0, r0])
-        else:
-            x = np.array([0.0, 0.0, 0.0, 0.0, x[4]])
+        x = np.array([0.0, 0.0, 0.0, 0.0, radius])
         r, jac = _cylinder_resid(local, x)
-        g = jac.T @ r
-        a = jac.T @ jac
-        try:
-            step = np.linalg.solve(a, -g)
-        except np.linalg.LinAlgError:
-            step = np.linalg.lstsq(jac, -r, rcond=None)[0]
-        # Step halving keeps each re-alignment a descent step.
         cost = float(r @ r)
+        step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+        size = float(np.linalg.norm(step))
+        if size <= 8e-16 * (1.0 + radius):
+            break
+        pred = -float((jac.T @ r) @ step)
+        if pred <= 1e-6 * cost:
+            # Inside the quadratic basin the cost cannot resolve the decrease, but the
+            # step is exact: take it, until the steps stop halving (rounding floor).
+            if size > 0.5 * prev_local:
+                break
+            prev_local = size
+            origin, rot = _cylinder_frame_update(origin, rot, step)
+            radius += step[4]
+            continue
         t = 1.0
-        while True:
-            trial = x + t * step
-            new_axis_local = np.array([trial[2], trial[3], 1.0])
-            new_axis_local /= np.linalg.norm(new_axis_local)
-            new_origin = origin + rot.T @ np.array([trial[0], trial[1], 0.0])
-            new_rot = _rotation_to_z(rot.T @ new_axis_local)
-            loc2 = (q - new_origin) @ new_rot.T
-            res2 = np.hypot(loc2[:, 0], loc2[:, 1]) - trial[4]
-            if float(res2 @ res2) <= cost * (1 + 4e-16) + 1e-300 or t < 1e-8:
+        while t >= 1e-10:
+            o2, r2 = _cylinder_frame_update(origin, rot, t * step)
+            loc2 = (q - o2) @ r2.T
+            res2 = np.hypot(loc2[:, 0], loc2[:, 1]) - (radius + t * step[4])
+            if float(res2 @ res2) < cost:
                 break
             t /= 2.0
-        total_iters += 1
-        small = np.linalg.norm(t * step) <= 8e-16 * (1.0 + abs(x[4]))
-        origin, rot, x = new_origin, new_rot, trial
-        if small or t < 1e-8:
+        if t < 1e-10:
             break
+        origin, rot = o2, r2
+        radius += t * step[4]
     local = (q - origin) @ rot.T
-    x = np.array([0.0, 0.0, 0.0, 0.0, x[4]])
-    r, jac = _cylinder_resid(local, x)
-    return origin, rot[2], x[4], r, jac, total_iters
+    r, jac = _cylinder_resid(local, np.array([0.0, 0.0, 0.0, 0.0, radius]))
+    return origin, rot[2], radius, r, jac, rounds
 
 
 def cylinder_least_squares(points: np.ndarray, *, axis_hint=None) -> CylinderFit:

@@ -58,7 +58,8 @@ def principal_axes(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r = np.linalg.qr(q, mode="r")
         _, s, vt = np.linalg.svd(r)
     else:
-        _, s, vt = np.linalg.svd(q, full_matrices=False)
+        _, s, vt = np.linalg.svd(q, full_matrices=True)
+        s = np.concatenate([s, np.zeros(q.shape[1] - s.shape[0])])
     return s, vt
 
 
