@@ -42,6 +42,7 @@ def as_points(
     min_points: int = 1,
     feature: str | None = None,
     min_distinct: int | None = None,
+    copy: bool = True,
 ) -> np.ndarray:
     """Return `points` as a fresh C-contiguous float64 array of shape (n, d).
 
@@ -59,11 +60,14 @@ def as_points(
         The feature being fitted, used in the "too few points" message.
     min_distinct : int, optional
         The least number of distinct rows; defaults to `min_points`.
+    copy : bool
+        Always copy. With False, a float64 C-contiguous input is returned as is, and
+        the caller must not modify it.
 
     Returns
     -------
     numpy.ndarray
-        A copy, so callers may modify it.
+        The points, as float64 of shape (n, d).
 
     Raises
     ------
@@ -74,7 +78,7 @@ def as_points(
     """
     dims = tuple(dims)
     try:
-        arr = np.array(points, dtype=np.float64, copy=True)
+        arr = np.array(points, dtype=np.float64, copy=True if copy else None)
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(
             f"{name} must be an array of numbers, got {type(points).__name__} "
@@ -118,7 +122,7 @@ def count_distinct(points: np.ndarray, *, at_least: int | None = None) -> int:
     """Count the distinct rows of `points`, stopping early once `at_least` are found."""
     if at_least is not None and points.shape[0] > 64:
         # Cheap path for big inputs: the first rows are usually distinct enough.
-        found = np.unique(points[:64], axis=0).shape[0]
+        found = len({tuple(row) for row in points[:64].tolist()})
         if found >= at_least:
             return found
     return int(np.unique(points, axis=0).shape[0])

@@ -14,12 +14,16 @@ from ..errors import DegenerateGeometryError
 from ._numerics import (
     arc_coverage,
     centre_and_scale,
+    centred_columns,
     column_condition,
+    combine,
     condition_normal,
     covariance,
     covariance_normal,
     gauss_newton,
+    gram,
     is_stationary,
+    is_thin,
     orient_along,
     orient_largest_positive,
     principal_axes,
@@ -46,44 +50,82 @@ def _eigengap_condition(s: np.ndarray, k: int) -> float:
     return math.inf if gap <= 0 else float(s[0] ** 2 / gap)
 
 
+def _eigen_axes(g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (decreasing) and eigenvectors (rows) of a Gram matrix."""
+    w, v = np.linalg.eigh(g)
+    return w[::-1], v[:, ::-1].T.copy()
+
+
+def _eigengap_condition(w: np.ndarray, k: int) -> float:
+    """Sensitivity of the k-th principal direction: w0 / (w_k - w_{k+1})."""
+    gap = w[k] - w[k + 1]
+    return math.inf if gap <= 0 else float(w[0] / gap)
+
+
+def _data_dot(cols: list[np.ndarray], vec: np.ndarray) -> np.ndarray:
+    """q^T vec for the centred data q given as columns."""
+    return np.array([float(c @ vec) for c in cols])
+
+
 def line_least_squares(points: np.ndarray) -> LineFit:
-    """Orthogonal least-squares line through 2-D or 3-D points (SVD of centred data)."""
+    """Orthogonal least-squares line through 2-D or 3-D points.
+
+    The principal direction comes from the Gram matrix of the centred data and is then
+    corrected by one Gauss-Newton step on residuals evaluated directly on the data,
+    which restores the digits the Gram matrix loses (about eps * sqrt(n)).
+    """
     n, d = points.shape
-    centroid, scale, q = centre_and_scale(points)
-    s, vt = principal_axes(q)
-    direction = orient_along(vt[0], points[-1] - points[0])
-    qs = q * scale
-    along = qs @ direction
+    centroid, _, cols = centred_columns(points, scaled=False)
+    g = gram(cols)
+    w, axes = _eigen_axes(g)
+    direction = axes[0]
+    along = combine(cols, direction)
+    # Tilt the direction toward each perpendicular axis by (s . r_i) / (s . s).
+    sq = _data_dot(cols, along)
+    ss = float(along @ along)
+    if ss > 0:
+        direction = direction + sum((axes[i] @ sq) / ss * axes[i] for i in range(1, d))
+        direction /= np.linalg.norm(direction)
+        along = combine(cols, direction)
+    direction = orient_along(direction, points[-1] - points[0])
+    if float(direction @ axes[0]) < 0:
+        along = -along
+    scale = math.sqrt(float(np.trace(g)) / n) or 1.0
     if d == 2:
         normal = np.array([-direction[1], direction[0]])
-        dev = qs @ normal
+        dev = combine(cols, normal)
         form = float(dev.max() - dev.min())
-        jac = np.column_stack([-np.ones(n), along])
+        a = np.array([[n, -float(along.sum())], [-float(along.sum()), ss]])
+        grad = np.array([-float(dev.sum()), float(along @ dev)])
         names = ("offset", "angle")
-        cov = covariance(jac, dev, 2)
-        certified = is_stationary(jac, dev, scale)
+        cov = covariance_normal(a, dev, 2)
+        certified = stationary_normal(a, grad, dev, scale)
         rms = math.sqrt(float(dev @ dev) / n)
     else:
         normal = None
-        perp = qs - np.outer(along, direction)
-        dev = np.sqrt(np.einsum("ij,ij->i", perp, perp))
+        e1 = np.cross(direction, axes[2])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(direction, e1)
+        r1, r2 = combine(cols, e1), combine(cols, e2)
+        dev = np.sqrt(r1 * r1 + r2 * r2)
         form = 2.0 * float(dev.max())
-        e1, e2 = vt[1], vt[2]
         names = ("offset_1", "offset_2", "angle_1", "angle_2")
-        # Two independent orthogonal residual components per point.
-        r1, r2 = qs @ e1, qs @ e2
+        # Two independent orthogonal residual components per point, each with the
+        # Jacobian [-1, s] of a 2-D line.
+        sa = float(along.sum())
+        a = np.zeros((4, 4))
+        a[0, 0] = a[1, 1] = n
+        a[2, 2] = a[3, 3] = ss
+        a[0, 2] = a[2, 0] = a[1, 3] = a[3, 1] = -sa
+        grad = np.array([-float(r1.sum()), -float(r2.sum()), float(along @ r1),
+                         float(along @ r2)])
         resid = np.concatenate([r1, r2])
-        zeros = np.zeros(n)
-        jac = np.vstack([
-            np.column_stack([-np.ones(n), zeros, along, zeros]),
-            np.column_stack([zeros, -np.ones(n), zeros, along]),
-        ])
-        cov = covariance(jac, resid, 4)
-        certified = is_stationary(jac, resid, scale)
+        cov = covariance_normal(a, resid, 4)
+        certified = stationary_normal(a, grad, resid, scale)
         rms = math.sqrt(float(dev @ dev) / n)
     return LineFit(
         method="least_squares",
-        algorithm="svd",
+        algorithm="principal axis (Gram matrix + Gauss-Newton correction)",
         n_points=n,
         point=centroid,
         direction=direction,
@@ -93,45 +135,71 @@ def line_least_squares(points: np.ndarray) -> LineFit:
         rms=rms,
         covariance=cov,
         parameter_names=names,
-        condition_number=_eigengap_condition(s, 0),
-        iterations=0,
+        condition_number=_eigengap_condition(w, 0),
+        iterations=1,
         certified=certified,
     )
 
 
-def _plane_frame(points: np.ndarray, *, feature: str = "plane"):
-    centroid, scale, q = centre_and_scale(points)
-    s, vt = principal_axes(q)
-    if s[1] <= _FLAT * s[0]:
+def _plane_axes(points: np.ndarray, *, feature: str = "plane"):
+    """Centroid, columns, Gram eigenpairs and a normal accurate to the float64 limit."""
+    centroid, _, cols = centred_columns(points, scaled=False)
+    g = gram(cols)
+    if is_thin(cols, 1, _FLAT, g):
         raise DegenerateGeometryError(
             f"points are collinear; a {feature} needs points that are not all on one line."
         )
-    return centroid, scale, q, s, vt
+    w, axes = _eigen_axes(g)
+    normal = axes[2]
+    dev = combine(cols, normal)
+    # One Gauss-Newton step on the two tilts, with residuals evaluated on the data.
+    qd = _data_dot(cols, dev)
+    for i in (0, 1):
+        uu = float(axes[i] @ g @ axes[i])
+        if uu > 0:
+            normal = normal - (axes[i] @ qd) / uu * axes[i]
+    normal /= np.linalg.norm(normal)
+    # Re-orthogonalise the in-plane axes against the corrected normal.
+    e1 = axes[0] - (axes[0] @ normal) * normal
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(normal, e1)
+    return centroid, cols, g, w, normal, e1, e2
 
 
 def plane_least_squares(points: np.ndarray) -> PlaneFit:
-    """Orthogonal least-squares plane (SVD of centred data)."""
+    """Orthogonal least-squares plane of 3-D points.
+
+    The normal is the Gram matrix's smallest eigenvector, corrected by one
+    Gauss-Newton step on residuals evaluated directly on the data.
+    """
     n = points.shape[0]
-    centroid, scale, q, s, vt = _plane_frame(points)
-    normal = orient_largest_positive(vt[2])
-    qs = q * scale
-    dev = qs @ normal
-    u, v = qs @ vt[0], qs @ vt[1]
-    jac = np.column_stack([-np.ones(n), u, v])
+    centroid, cols, g, w, normal, e1, e2 = _plane_axes(points)
+    normal = orient_largest_positive(normal)
+    dev = combine(cols, normal)
+    qd = _data_dot(cols, dev)
+    sums = np.array([float(c.sum()) for c in cols])
+    # J = [-1, u, v] with u, v the in-plane coordinates: J^T J and J^T r from sums.
+    a = np.array([
+        [n, -(e1 @ sums), -(e2 @ sums)],
+        [-(e1 @ sums), e1 @ g @ e1, e1 @ g @ e2],
+        [-(e2 @ sums), e1 @ g @ e2, e2 @ g @ e2],
+    ])
+    grad = np.array([-float(dev.sum()), e1 @ qd, e2 @ qd])
+    scale = math.sqrt(float(np.trace(g)) / n) or 1.0
     return PlaneFit(
         method="least_squares",
-        algorithm="svd",
+        algorithm="principal axes (Gram matrix + Gauss-Newton correction)",
         n_points=n,
         point=centroid,
         normal=normal,
         form_error=float(dev.max() - dev.min()),
         deviations=dev,
         rms=math.sqrt(float(dev @ dev) / n),
-        covariance=covariance(jac, dev, 3),
+        covariance=covariance_normal(a, dev, 3),
         parameter_names=("offset", "tilt_1", "tilt_2"),
-        condition_number=_eigengap_condition(s, 1),
-        iterations=0,
-        certified=is_stationary(jac, dev, scale),
+        condition_number=_eigengap_condition(w, 1),
+        iterations=1,
+        certified=stationary_normal(a, grad, dev, scale),
     )
 
 
@@ -177,14 +245,23 @@ class _Radial:
         self.d = len(cols)
 
     def _units(self, x: np.ndarray):
+        # In-place arithmetic: at 1e6 points, fresh temporaries (page faults) cost
+        # more than the floating-point work.
         diffs = [c - x[k] for k, c in enumerate(self.cols)]
-        rho2 = diffs[0] * diffs[0]
+        rho = diffs[0] * diffs[0]
+        tmp = np.empty_like(rho)
         for dk in diffs[1:]:
-            rho2 += dk * dk
-        rho = np.sqrt(rho2)
-        inv = np.divide(1.0, rho, out=np.zeros_like(rho), where=rho > 0)
-        units = [dk * inv for dk in diffs]
-        return rho - x[-1], units
+            np.multiply(dk, dk, out=tmp)
+            rho += tmp
+        np.sqrt(rho, out=rho)
+        if rho.min() > 0:
+            inv = np.divide(1.0, rho, out=tmp)
+        else:
+            inv = np.divide(1.0, rho, out=np.zeros_like(rho), where=rho > 0)
+        for dk in diffs:
+            dk *= inv
+        rho -= x[-1]
+        return rho, diffs
 
     def __call__(self, x: np.ndarray):
         r, u = self._units(x)
@@ -205,13 +282,12 @@ class _Radial:
         return np.column_stack([-uk for uk in u] + [-np.ones(self.n)])
 
 
-def _radial_fit(centroid: np.ndarray, scale: float, q: np.ndarray, *, what: str):
-    """Least-squares circle (2-D) or sphere (3-D) of centred, scaled points `q`.
+def _radial_fit(centroid: np.ndarray, scale: float, cols: list[np.ndarray], *, what: str):
+    """Least-squares circle (2 columns) or sphere (3 columns) of centred, scaled data.
 
     Returns (centre, radius, residuals, A, g, iterations, scale) in input units,
     where A and g are J^T J and J^T r at the solution.
     """
-    cols = [np.ascontiguousarray(q[:, k]) for k in range(q.shape[1])]
     model = _Radial(cols)
     x, r, a, g, iters = gauss_newton(model, _kasa(cols), jac=model.jacobian, what=what)
     centre = centroid + scale * x[:-1]
@@ -219,22 +295,25 @@ def _radial_fit(centroid: np.ndarray, scale: float, q: np.ndarray, *, what: str)
     resid = scale * r
     # Residuals scale with the data; the centre and radius columns of J do not.
     g = scale * g
-    return centre, radius, resid, a, g, iters, scale
+    return centre, radius, resid, a, g, iters, scale, x
 
 
 def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
     """Least-squares circle of 2-D points.
 
-    Returns (centre, radius, residuals, A, g, iterations, scale), with A = J^T J and
-    g = J^T r in input units for the parameters (centre_1, centre_2, radius).
+    Returns (centre, radius, residuals, A, g, iterations, scale, angles), with A = J^T J
+    and g = J^T r in input units for the parameters (centre_1, centre_2, radius), and
+    the angle of each point about the centre.
     """
-    centroid, scale, q = centre_and_scale(uv)
-    s, _ = principal_axes(q)
-    if s[1] <= _FLAT * s[0]:
+    centroid, scale, cols = centred_columns(uv)
+    if is_thin(cols, 1, _FLAT):
         raise DegenerateGeometryError(
             "points are collinear; a circle needs points that are not all on one line."
         )
-    return _radial_fit(centroid, scale, q, what=what)
+    centre, radius, resid, a, g, iters, scale, x = _radial_fit(centroid, scale, cols,
+                                                               what=what)
+    angles = np.arctan2(cols[1] - x[1], cols[0] - x[0])
+    return centre, radius, resid, a, g, iters, scale, angles
 
 
 def circle_least_squares(points: np.ndarray) -> CircleFit:
@@ -244,18 +323,15 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
         uv = points
         normal = None
     else:
-        pc, _, _, _, vt = _plane_frame(points, feature="circle")
-        normal = orient_largest_positive(vt[2])
-        e1 = vt[0]
+        pc, cols, _, _, normal, e1, _ = _plane_axes(points, feature="circle")
+        normal = orient_largest_positive(normal)
         e2 = np.cross(normal, e1)
-        uv = np.column_stack([(points - pc) @ e1, (points - pc) @ e2])
-    centre2, radius, resid, a, g, iters, scale = circle2d_core(uv)
+        uv = np.column_stack([combine(cols, e1), combine(cols, e2)])
+    centre2, radius, resid, a, g, iters, scale, angles = circle2d_core(uv)
     if d == 2:
         centre = centre2
     else:
         centre = pc + centre2[0] * e1 + centre2[1] * e2
-    diff = uv - centre2
-    angles = np.arctan2(diff[:, 1], diff[:, 0])
     names = ("center_x", "center_y", "radius") if d == 2 else (
         "center_u", "center_v", "radius")
     return CircleFit(
@@ -282,18 +358,17 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
 def sphere_least_squares(points: np.ndarray) -> SphereFit:
     """Least-squares sphere."""
     n = points.shape[0]
-    centroid, scale, q = centre_and_scale(points)
-    s, _ = principal_axes(q)
-    if s[1] <= _FLAT * s[0]:
+    centroid, scale, cols = centred_columns(points)
+    if is_thin(cols, 1, _FLAT):
         raise DegenerateGeometryError(
             "points are collinear; a sphere needs points that do not all lie in one plane."
         )
-    if s[2] <= _FLAT * s[0]:
+    if is_thin(cols, 2, _FLAT):
         raise DegenerateGeometryError(
             "points are coplanar; a sphere needs points that do not all lie in one plane."
         )
-    centre, radius, resid, a, g, iters, scale = _radial_fit(centroid, scale, q,
-                                                            what="sphere fit")
+    centre, radius, resid, a, g, iters, scale, _ = _radial_fit(centroid, scale, cols,
+                                                               what="sphere fit")
     return SphereFit(
         method="least_squares",
         algorithm="gauss-newton",

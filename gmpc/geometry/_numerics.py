@@ -14,6 +14,10 @@ EPS = float(np.finfo(np.float64).eps)
 __all__ = [
     "EPS",
     "centre_and_scale",
+    "centred_columns",
+    "is_thin",
+    "gram",
+    "combine",
     "principal_axes",
     "orient_largest_positive",
     "orient_along",
@@ -47,6 +51,62 @@ def centre_and_scale(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]
         scale = 1.0
     q /= scale
     return centroid, scale, q
+
+
+def centred_columns(points: np.ndarray, *, scaled: bool = True
+                    ) -> tuple[np.ndarray, float, list[np.ndarray]]:
+    """Like :func:`centre_and_scale`, but as contiguous columns (one array per axis).
+
+    Iterative fits read each coordinate many times; contiguous columns make those
+    passes cheap, and building them directly avoids an (n, d) temporary.
+    """
+    n, d = points.shape
+    ref = points[0]
+    cols = [points[:, k] - ref[k] for k in range(d)]
+    shift = np.array([c.mean() for c in cols])
+    for c, m in zip(cols, shift, strict=True):
+        c -= m
+    if not scaled:
+        return ref + shift, 1.0, cols
+    scale = math.sqrt(sum(float(c @ c) for c in cols) / n)
+    if scale == 0.0:
+        scale = 1.0
+    for c in cols:
+        c /= scale
+    return ref + shift, scale, cols
+
+
+def gram(cols: list[np.ndarray]) -> np.ndarray:
+    """The Gram matrix of columns: one pass of dot products."""
+    d = len(cols)
+    out = np.empty((d, d))
+    for i in range(d):
+        for j in range(i, d):
+            out[i, j] = out[j, i] = float(cols[i] @ cols[j])
+    return out
+
+
+def is_thin(cols: list[np.ndarray], k: int, ratio: float,
+            gram_matrix: np.ndarray | None = None) -> bool:
+    """Whether the k-th singular value of the centred data is <= ratio * the largest.
+
+    The Gram matrix settles clear cases in one pass; only near the threshold (where
+    it would lose the digits) is the exact QR/SVD computed.
+    """
+    g = gram(cols) if gram_matrix is None else gram_matrix
+    w = np.linalg.eigvalsh(g)[::-1]
+    if w[k] > (1e3 * ratio) ** 2 * w[0]:
+        return False
+    s, _ = principal_axes(np.column_stack(cols))
+    return bool(s[k] <= ratio * s[0])
+
+
+def combine(cols: list[np.ndarray], v: np.ndarray) -> np.ndarray:
+    """sum_k cols[k] * v[k]: the coordinates of the data along `v`."""
+    out = cols[0] * v[0]
+    for c, vk in zip(cols[1:], v[1:], strict=True):
+        out += c * vk
+    return out
 
 
 def principal_axes(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -242,11 +302,10 @@ def _solve_step(a, g, lam, x, r, jac):
 
 
 def arc_coverage(angles: np.ndarray) -> float:
-    """2*pi minus the largest gap between sorted angles (radians)."""
+    """2*pi minus the largest gap between the angles (radians), computed exactly."""
     if angles.size < 2:
         return 0.0
-    t = np.sort(np.mod(angles, 2.0 * math.pi))
+    two_pi = 2.0 * math.pi
+    t = np.sort(np.mod(angles, two_pi))
     gaps = np.diff(t)
-    wrap = 2.0 * math.pi - (t[-1] - t[0])
-    biggest = max(float(gaps.max()) if gaps.size else 0.0, wrap)
-    return 2.0 * math.pi - biggest
+    return two_pi - max(float(gaps.max()), two_pi - float(t[-1] - t[0]))

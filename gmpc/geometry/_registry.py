@@ -47,8 +47,9 @@ def dispatch(feature: str, points: Any, method: str, options: dict[str, Any]):
     table = _REGISTRY[feature]
     name = check_option(method, name="method", choices=tuple(table))
     entry = table[name]
+    # No copy: the fits never write to their input.
     pts = as_points(points, dims=entry.dims, min_points=entry.min_points,
-                    feature=f"{feature} ({name.replace('_', ' ')})")
+                    feature=f"{feature} ({name.replace('_', ' ')})", copy=False)
     try:
         return entry.func(pts, **options)
     except TypeError as exc:
