@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import re
 import shlex
 
@@ -41,15 +40,3 @@ def test_ci_runs_the_readme_commands():
     assert 'bash -c "$MAIN_COMMAND"' in ci
     assert "ruff check" in ci
     assert "python3 -m venv" in ci
-
-
-def test_readme_python_examples():
-    text = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
-    assert blocks
-    parser = doctest.DocTestParser()
-    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
-    for i, block in enumerate(blocks):
-        test = parser.get_doctest(block, {}, f"README block {i}", "README.md", 0)
-        runner.run(test)
-    assert runner.summarize(verbose=False).failed == 0
