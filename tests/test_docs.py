@@ -9,6 +9,7 @@ import pytest
 
 from ._support import DOCS, ROOT
 
+
 def _blocks(path):
     return [b for b in re.findall(r"```python\n(.*?)```", path.read_text(), re.S)
             if ">>>" in b]
