@@ -16,7 +16,8 @@ def format_decision(d) -> str:
 
     row("reason", d.reason)
     row("acceptance zone", f"{d.acceptance_low:.10g} to {d.acceptance_high:.10g}")
-    row("P(conforms)", f"{d.conformance_probability:.4g}")
+    if d.uncertainty > 0:  # without an uncertainty the probability is just 0 or 1
+        row("P(conforms)", f"{d.conformance_probability:.4g}")
     return "\n".join(lines)
 
 

@@ -103,9 +103,9 @@ def _fmt(x: float) -> str:
 
 def _zone(low: float, high: float) -> str:
     if math.isinf(low):
-        return f"at most {_fmt(high)}"
+        return f"up to {_fmt(high)}"
     if math.isinf(high):
-        return f"at least {_fmt(low)}"
+        return f"from {_fmt(low)} up"
     return f"{_fmt(low)} to {_fmt(high)}"
 
 
@@ -117,39 +117,48 @@ def _conformance_probability(y: float, low: float, high: float, u: float) -> flo
     return max(0.0, p_high - p_low)
 
 
+def _spec_text(lower: float, upper: float, limits_name: str) -> tuple[str, str]:
+    """The limits in words, whole and as 'a limit of ...'."""
+    if math.isinf(lower):
+        whole = f"the upper limit {_fmt(upper)}"
+        return whole, whole
+    if math.isinf(upper):
+        whole = f"the lower limit {_fmt(lower)}"
+        return whole, whole
+    whole = f"the {limits_name} {_fmt(lower)} to {_fmt(upper)}"
+    return whole, f"a limit of {whole}"
+
+
 def _decide(value: float, lower: float, upper: float, uncertainty: float,
             coverage_factor: float, guard_band: float, *, rule: str,
             limits_name: str) -> Decision:
     acc_low, acc_high = lower + guard_band, upper - guard_band
     rej_low, rej_high = lower - guard_band, upper + guard_band
     y = _fmt(value)
-    limits = _zone(lower, upper)
+    spec, a_limit = _spec_text(lower, upper, limits_name)
+    g = _fmt(guard_band)
     if acc_low <= value <= acc_high:
         verdict = Verdict.CONFORMANCE_PROVEN
         if guard_band > 0:
             reason = (f"{y} lies in the acceptance zone {_zone(acc_low, acc_high)} "
-                      f"({limits_name} {limits} narrowed by the guard band "
-                      f"{_fmt(guard_band)}).")
+                      f"({spec} narrowed by the guard band {g}).")
         else:
-            reason = f"{y} lies within the {limits_name} {limits}."
+            reason = f"{y} lies within {spec}."
     elif value < rej_low or value > rej_high:
         verdict = Verdict.NONCONFORMANCE_PROVEN
         if guard_band > 0:
-            reason = (f"{y} lies outside the {limits_name} {limits} by more than the "
-                      f"guard band {_fmt(guard_band)}.")
+            reason = f"{y} lies outside {spec} by more than the guard band {g}."
         else:
-            reason = f"{y} lies outside the {limits_name} {limits}."
+            reason = f"{y} lies outside {spec}."
     else:
         verdict = Verdict.NOT_PROVEN
         if acc_low > acc_high:
-            reason = (f"the guard band {_fmt(guard_band)} leaves no acceptance zone inside "
-                      f"the {limits_name} {limits}, and {y} is not outside them by more "
-                      "than the guard band, so neither conformance nor nonconformance "
-                      "is proven.")
+            reason = (f"the guard band {g} leaves no acceptance zone inside {spec}, and "
+                      f"{y} is not outside it by more than the guard band, so neither "
+                      "conformance nor nonconformance is proven.")
         else:
-            reason = (f"{y} lies within the guard band {_fmt(guard_band)} of a limit of "
-                      f"the {limits_name} {limits}, so neither conformance nor "
-                      "nonconformance is proven.")
+            reason = (f"{y} lies within the guard band {g} of {a_limit}, so neither "
+                      "conformance nor nonconformance is proven.")
     prob = _conformance_probability(value, lower, upper, uncertainty / coverage_factor)
     return Decision(verdict=verdict, value=value, lower=lower, upper=upper,
                     uncertainty=uncertainty, coverage_factor=coverage_factor,
