@@ -110,6 +110,9 @@ def make_spec(feature: str, *, cone_angle: float | None = None,
               defect_shape: str = "disk") -> Spec:
     """Validate the feature and its smallest defect."""
     feature = check_option(feature, name="feature", choices=FEATURES)
+    if feature != "plane" and defect_shape != "disk":
+        raise InvalidInputError(f"defect_shape applies to planes, not to a {feature}; got "
+                                f"{defect_shape!r}.")
     if feature == "circle":
         _unused("circle", defect_width=defect_width, length=length,
                 defect_area=defect_area, face=face)

@@ -10,8 +10,9 @@ from scipy import optimize, special
 from scipy import stats as _st
 
 from .._results import Result, result
-from .._validation import as_sample, check_finite_real, check_open_unit
+from .._validation import check_finite_real, check_open_unit
 from ..errors import InvalidInputError
+from ._intervals import sample_for_std
 
 __all__ = ["Capability", "capability"]
 
@@ -121,11 +122,7 @@ def capability(data: Any, *, lower: float | None = None, upper: float | None = N
     interval is exact (noncentral t). With both limits the Cpk interval is Bissell's
     approximation Cpk +- z sqrt(1/(9n) + Cpk^2/(2(n-1))).
     """
-    x = as_sample(data, name="data", min_size=1)
-    if x.size < 2:
-        raise InvalidInputError(
-            f"data must hold at least 2 values to estimate a standard deviation, got {x.size}."
-        )
+    x = sample_for_std(data)
     confidence = check_open_unit(confidence, name="confidence")
     if lower is None and upper is None:
         raise InvalidInputError("capability needs lower, upper or both limits, got neither.")

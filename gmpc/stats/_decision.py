@@ -19,7 +19,7 @@ from .._validation import (
     check_positive,
 )
 from ..errors import InvalidInputError
-from ._intervals import mean_interval
+from ._intervals import mean_interval, sample_for_std
 
 __all__ = [
     "Verdict",
@@ -339,12 +339,7 @@ def reference_interval(master: Any, *, confidence: float = 0.95,
     """
     confidence = check_open_unit(confidence, name="confidence")
     kind = check_option(kind, name="kind", choices=_KINDS)
-    x = as_sample(master, name="master", min_size=1)
-    if x.size < 2:
-        raise InvalidInputError(
-            f"master must hold at least 2 measurements to estimate a standard deviation, "
-            f"got {x.size}."
-        )
+    x = sample_for_std(master, name="master", what="measurements")
     iv = mean_interval(x, confidence=confidence, side="two_sided")
     half = iv.half_width if kind == "confidence" else iv.t * iv.std * math.sqrt(1 + 1 / iv.n)
     return ReferenceInterval(n=iv.n, mean=iv.mean, std=iv.std, confidence=confidence,

@@ -31,6 +31,17 @@ __all__ = [
 SIDES = ("two_sided", "upper", "lower")
 
 
+def sample_for_std(values: Any, *, name: str = "data", what: str = "values") -> np.ndarray:
+    """A 1-D finite sample of at least two values, enough for a standard deviation."""
+    x = as_sample(values, name=name, min_size=0)
+    if x.size < 2:
+        raise InvalidInputError(
+            f"{name} must hold at least 2 {what} to estimate a standard deviation, "
+            f"got {x.size}."
+        )
+    return x
+
+
 def t_quantile_probability(confidence: float, side: str) -> float:
     """The cumulative probability of the t quantile used for a given side."""
     return (1.0 + confidence) / 2.0 if side == "two_sided" else confidence
@@ -169,11 +180,7 @@ def mean_interval(data: Any, *, confidence: float = 0.95,
     >>> round(iv.t, 3), round(iv.low, 6), round(iv.high, 6)
     (4.032, 6.180031, 6.182049)
     """
-    x = as_sample(data, name="data", min_size=1)
-    if x.size < 2:
-        raise InvalidInputError(
-            f"data must hold at least 2 values to estimate a standard deviation, got {x.size}."
-        )
+    x = sample_for_std(data)
     return mean_interval_from_summary(float(np.mean(x)), float(np.std(x, ddof=1)), x.size,
                                       confidence=confidence, side=side)
 

@@ -17,9 +17,8 @@ from scipy import optimize, special
 from scipy import stats as _st
 
 from .._results import Result, result
-from .._validation import as_sample, check_int, check_open_unit, check_option
-from ..errors import InvalidInputError
-from ._intervals import SIDES
+from .._validation import check_int, check_open_unit, check_option
+from ._intervals import SIDES, sample_for_std
 
 __all__ = ["tolerance_factor", "tolerance_interval", "ToleranceInterval"]
 
@@ -140,11 +139,7 @@ def tolerance_interval(data: Any, *, coverage: float = 0.95, confidence: float =
     -------
     ToleranceInterval
     """
-    x = as_sample(data, name="data", min_size=1)
-    if x.size < 2:
-        raise InvalidInputError(
-            f"data must hold at least 2 values to estimate a standard deviation, got {x.size}."
-        )
+    x = sample_for_std(data)
     side = check_option(side, name="side", choices=SIDES)
     k = tolerance_factor(x.size, coverage=coverage, confidence=confidence, side=side)
     mean = float(np.mean(x))

@@ -210,6 +210,8 @@ def test_bad_input_messages():
          "hits row 1 (12, 5) lies outside the face."),
         (dict(feature="circle", cone_angle=5, n_points=1, layout="inclusive"),
          "n_points must be at least 2 for the inclusive layout, got 1."),
+        (dict(feature="line", defect_width=1, length=10, n_points=3, defect_shape="square"),
+         "defect_shape applies to planes, not to a line; got 'square'."),
     ]
     for kwargs, msg in cases:
         with pytest.raises(InvalidInputError, match=re.escape(msg)):

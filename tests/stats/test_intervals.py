@@ -82,6 +82,8 @@ def test_fewer_than_two_values():
     msg = "data must hold at least 2 values to estimate a standard deviation, got 1."
     with pytest.raises(InvalidInputError, match=re.escape(msg)):
         mean_interval([1.0])
+    with pytest.raises(InvalidInputError, match=re.escape(msg.replace("got 1", "got 0"))):
+        mean_interval([])
     with pytest.raises(InvalidInputError, match=re.escape("n must be at least 2, got 1.")):
         mean_interval_from_summary(1.0, 0.1, 1)
 
