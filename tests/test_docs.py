@@ -31,5 +31,6 @@ def test_python_examples(page, monkeypatch):
                                    | doctest.ELLIPSIS)
     globs: dict = {}
     for i, block in enumerate(blocks):
-        runner.run(parser.get_doctest(block, globs, f"{page.name}[{i}]", str(page), 0))
+        runner.run(parser.get_doctest(block, globs, f"{page.name}[{i}]", str(page), 0),
+                   clear_globs=False)
     assert runner.summarize(verbose=False).failed == 0
