@@ -25,12 +25,10 @@ def test_the_guides_have_examples():
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
 def test_python_examples(page, monkeypatch):
     monkeypatch.chdir(ROOT)
-    blocks = _blocks(page)
+    # One doctest per page, so later examples see the names earlier ones defined.
+    text = "\n".join(_blocks(page))
     parser = doctest.DocTestParser()
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE
                                    | doctest.ELLIPSIS)
-    globs: dict = {}
-    for i, block in enumerate(blocks):
-        runner.run(parser.get_doctest(block, globs, f"{page.name}[{i}]", str(page), 0),
-                   clear_globs=False)
+    runner.run(parser.get_doctest(text, {}, page.name, str(page), 0))
     assert runner.summarize(verbose=False).failed == 0
