@@ -18,6 +18,7 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "plan": ("gmpc.cli._plan", "plan"),
     "stats": ("gmpc.cli._stats", "stats"),
     "accept": ("gmpc.cli._accept", "accept"),
+    "part": ("gmpc.cli._part", "part"),
 }
 
 

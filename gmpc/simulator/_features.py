@@ -22,7 +22,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ._config import Table
 from ._form import Form, read_form
@@ -152,6 +151,8 @@ class _Surface:
                 return None  # already inside at the start: no approach from free space
             t = float(ts[0])
         else:
+            from scipy.optimize import brentq  # scipy.optimize is slow to import
+
             t = brentq(lambda s: float(gap(np.array([s]))[0]), ts[i - 1], ts[i],
                        xtol=1e-15 * (1.0 + abs(ts[i])), rtol=1e-15)
         c = c0 + t * a

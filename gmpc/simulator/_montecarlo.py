@@ -85,8 +85,9 @@ class MonteCarloResult(Result):
     def summary(self) -> dict[str, dict[str, Any]]:
         """Per result: mean, standard uncertainty, 95 % interval and more.
 
-        ``uncertainty_se`` is the Monte Carlo standard error of the uncertainty
-        itself, u / sqrt(2 (runs - 1)).
+        ``mean_se`` is the standard error of the mean, u / sqrt(runs), and
+        ``uncertainty_se`` the Monte Carlo standard error of the uncertainty itself,
+        u / sqrt(2 (runs - 1)).
         """
         out = {}
         for name in self.samples:
@@ -94,6 +95,7 @@ class MonteCarloResult(Result):
             if self.runs >= 2:
                 u = self.uncertainty(name)
                 entry["uncertainty"] = u
+                entry["mean_se"] = _scalar(np.asarray(u) / math.sqrt(self.runs))
                 entry["uncertainty_se"] = _scalar(np.asarray(u) / math.sqrt(2 * (self.runs - 1)))
                 entry["low95"], entry["high95"] = self.interval(name, 0.95)
             out[name] = entry

@@ -230,8 +230,7 @@ def setup_from_dict(data: dict, *, seed: int | np.random.SeedSequence | None = N
     description = top.string("description", default="")
 
     probe_t = top.table("probe")
-    if probe_t.has("seed"):
-        probe_t.raw("seed")
+    probe_t.raw("seed", None)  # read with the top-level seed above
     probe = read_probe(probe_t, units_scale=scale)
     probe_t.close()
 

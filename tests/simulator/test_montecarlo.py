@@ -49,7 +49,8 @@ def test_results_from_mappings_arrays_and_result_objects():
     lo, hi = mc.interval("x", 0.9)
     assert lo < mc.mean("x") < hi
     summary = mc.to_dict()["summary"]
-    assert set(summary["x"]) == {"mean", "uncertainty", "uncertainty_se", "low95", "high95"}
+    assert set(summary["x"]) == {"mean", "uncertainty", "mean_se", "uncertainty_se",
+                                  "low95", "high95"}
     assert summary["x"]["uncertainty_se"] == pytest.approx(
         mc.uncertainty("x") / math.sqrt(38), rel=1e-12)
     fits = sim.monte_carlo(

@@ -136,3 +136,34 @@ def test_manual_hits_on_round_features_avoid_holes():
         wall = np.array([setup.part.to_part(h.point) for h in m.manual_hits(4, "FORO")])
         assert np.all(np.diff(np.unwrap(np.arctan2(wall[:, 1], wall[:, 0]))) > 0)
         assert np.all((wall[:, 2] <= -0.1 + 1e-9) & (wall[:, 2] >= -0.3 - 1e-3))
+
+
+def test_manual_hits_on_every_feature_type(tmp_path):
+    import trimesh
+
+    trimesh.creation.icosphere(radius=5.0).export(tmp_path / "ball.stl")
+    feats = [
+        {"name": "s", "type": "sphere", "center": [0.0, 0.0, 50.0], "radius": 12.0},
+        {"name": "p", "type": "plane", "point": [100.0, 0.0, 0.0], "normal": [0, 0, 1],
+         "size": [40.0, 20.0]},
+        {"name": "c", "type": "boss", "center": [-60.0, 0.0], "radius": 8.0, "height": 15.0},
+        {"name": "m", "type": "mesh", "file": "ball.stl", "origin": [0.0, 80.0, 0.0]},
+    ]
+    ops = {"S": {"feature": "s", "elevation": [20.0, 40.0]}, "P": {"feature": "p"},
+           "C": {"feature": "c", "depth": 5.0}, "CT": {"feature": "c", "face": "top"},
+           "M": {"feature": "m", "points": [[0.0, 80.0, 5.0]], "approach": [0, 0, -1]}}
+    setup = sim.setup_from_dict(run_file(*feats, operator=ops), path=tmp_path / "run.toml")
+    m = setup.machine
+    for h in m.manual_hits(4, "S"):
+        rel = h.point - [0.0, 0.0, 50.0]
+        el = math.degrees(math.asin(rel[2] / np.linalg.norm(rel)))
+        assert h.feature == "s.surface" and 20.0 - 1e-9 <= el <= 40.0 + 1e-9
+        np.testing.assert_allclose(np.linalg.norm(rel), 12.0, rtol=1e-13)
+    assert {h.feature for h in m.manual_hits(3, "P")} == {"p.face"}
+    wall = m.manual_hits(3, "C")
+    assert {h.feature for h in wall} == {"c.wall"}
+    np.testing.assert_allclose([h.point[2] for h in wall], 10.0, atol=1e-12)
+    assert {h.feature for h in m.manual_hits(3, "CT")} == {"c.top"}
+    (hit,) = m.manual_hits(1, "M")
+    assert hit.feature == "m.surface"
+    assert 4.8 < hit.point[2] <= 5.0 + 1e-12  # the icosphere's top vertex is at 5

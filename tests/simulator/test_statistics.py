@@ -94,7 +94,7 @@ def _check_rate(mc, predicted):
     assert ci.low <= predicted <= ci.high, (detected / runs, predicted)
 
 
-@pytest.mark.parametrize("theta,target", [(30.0, 0.3), (20.0, 0.6), (40.0, 0.9),
+@pytest.mark.parametrize("theta,target", [(30.0, 0.3), (20.0, 0.6), (25.0, 0.9),
                                           (18.0, 1.0)])
 def test_detection_rate_at_the_planned_n_agrees_with_the_planner(theta, target):
     # gmpc.planning (merged from its branch) plans N equally spaced points for a
