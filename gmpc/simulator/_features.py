@@ -101,7 +101,7 @@ class _Surface:
     def band(self, c0, a, dist):  # pragma: no cover - interface
         raise NotImplementedError
 
-    def measure(self, c):  # pragma: no cover - interface
+    def measure(self, c, full=True):  # pragma: no cover - interface
         raise NotImplementedError
 
     def valid(self, foot) -> bool:  # pragma: no cover - interface
@@ -136,7 +136,7 @@ class _Surface:
 
         def gap(t: np.ndarray) -> np.ndarray:
             c = c0 + np.multiply.outer(t, a)
-            dist, _, _, coords = self.measure(c)
+            dist, coords = self.measure(c, full=False)
             return dist - r - form.deviation(*coords) - extra
 
         k = int(min(128, max(8, math.ceil(8.0 * (hi - lo) / (2.0 * wide)))))
@@ -171,12 +171,14 @@ class _PlaneSurface(_Surface):
     def band(self, c0, a, dist):
         return plane_band(c0, a, self.p, self.n, dist)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         dist = (c - self.p) @ self.n
         foot = c - dist[:, None] * self.n
         rel = foot - self.origin
-        normal = np.broadcast_to(self.n, c.shape)
-        return dist, foot, normal, (rel @ self.u, rel @ self.v)
+        coords = (rel @ self.u, rel @ self.v)
+        if not full:
+            return dist, coords
+        return dist, foot, np.broadcast_to(self.n, c.shape), coords
 
     def valid(self, foot):
         return self._valid(foot)
@@ -196,23 +198,29 @@ class _ConeSurface(_Surface):
         r0 = self.r0 - shift if self.inner else self.r0 + shift
         return cone_band(c0, a, self.q, _Z, r0, self.k, inner=self.inner)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         rel = c - self.q
         h = rel[:, 2]
         x, y = rel[:, 0], rel[:, 1]
         rho = np.hypot(x, y)
-        safe = np.where(rho > 0.0, rho, 1.0)
-        ex, ey = np.where(rho > 0.0, x / safe, 1.0), np.where(rho > 0.0, y / safe, 0.0)
         k, s = self.k, self.s
         off = (rho - (self.r0 + k * h)) / s
+        theta = np.arctan2(y, x)
+        if not full:
+            return (-off if self.inner else off), (theta,)
+        safe = np.where(rho > 0.0, rho, 1.0)
+        ex, ey = np.where(rho > 0.0, x / safe, 1.0), np.where(rho > 0.0, y / safe, 0.0)
         rho_f = rho - off / s
         h_f = h + off * k / s
-        foot = np.column_stack([self.q[0] + rho_f * ex, self.q[1] + rho_f * ey,
-                                self.q[2] + h_f])
-        nrm = np.column_stack([ex / s, ey / s, np.full_like(h, -k / s)])
+        foot = np.empty_like(c)
+        foot[:, 0] = self.q[0] + rho_f * ex
+        foot[:, 1] = self.q[1] + rho_f * ey
+        foot[:, 2] = self.q[2] + h_f
+        nrm = np.empty_like(c)
+        nrm[:, 0], nrm[:, 1], nrm[:, 2] = ex / s, ey / s, -k / s
         if self.inner:
             off, nrm = -off, -nrm
-        return off, foot, nrm, (np.arctan2(ey, ex),)
+        return off, foot, nrm, (theta,)
 
     def valid(self, foot):
         h = foot[2] - self.q[2]
@@ -227,14 +235,15 @@ class _SphereSurface(_Surface):
     def band(self, c0, a, dist):
         return sphere_band(c0, a, self.c, self.radius + dist)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         rel = c - self.c
         rho = np.linalg.norm(rel, axis=1)
         unit = rel / np.where(rho > 0.0, rho, 1.0)[:, None]
-        foot = self.c + self.radius * unit
         az = np.arctan2(unit[:, 1], unit[:, 0])
         el = np.arcsin(np.clip(unit[:, 2], -1.0, 1.0))
-        return rho - self.radius, foot, unit, (az, el)
+        if not full:
+            return rho - self.radius, (az, el)
+        return rho - self.radius, self.c + self.radius * unit, unit, (az, el)
 
     def valid(self, foot):
         return True

@@ -60,12 +60,10 @@ class Defect:
         x = np.abs(x)
         inside = x < 1.0
         if self.profile == "flat":
-            s = np.ones_like(x)
-        elif self.profile == "triangle":
-            s = 1.0 - x
-        else:
-            s = 0.5 * (1.0 + np.cos(math.pi * np.minimum(x, 1.0)))
-        return np.where(inside, s, 0.0)
+            return inside.astype(float)
+        if self.profile == "triangle":
+            return np.where(inside, 1.0 - x, 0.0)
+        return np.where(inside, 0.5 * (1.0 + np.cos(math.pi * np.minimum(x, 1.0))), 0.0)
 
 
 @dataclass(frozen=True)
@@ -124,7 +122,7 @@ class Form:
                 size += lb.amplitude * np.cos(lb.order * theta + lb.phase)
             d += -size if self.inner else size
             for df in self.defects:
-                gap = np.angle(np.exp(1j * (theta - df.at[0])))
+                gap = np.remainder(theta - df.at[0] + math.pi, _TWO_PI) - math.pi
                 d -= df.depth * df.shape(gap / df.half_width)
             return d
         # sphere: azimuth and elevation

@@ -269,13 +269,15 @@ class Motion:
 
     def move_time(self, p0: np.ndarray, p1: np.ndarray) -> float:
         """Seconds for a straight positioning move from rest to rest."""
-        d = float(np.linalg.norm(np.asarray(p1) - np.asarray(p0)))
+        delta = [float(b) - float(a) for a, b in zip(p0, p1, strict=True)]
+        d = math.sqrt(sum(x * x for x in delta))
         if d == 0.0:
             return 0.0
-        u = np.abs((np.asarray(p1) - np.asarray(p0)) / d)
-        with np.errstate(divide="ignore"):
-            v = float(np.min(np.where(u > 0, self.speed / u, np.inf)))
-            acc = float(np.min(np.where(u > 0, self.acceleration / u, np.inf)))
+        v = acc = math.inf
+        for x, vmax, amax in zip(delta, self.speed, self.acceleration, strict=True):
+            if x:
+                share = abs(x) / d
+                v, acc = min(v, float(vmax) / share), min(acc, float(amax) / share)
         return trapezoid_time(d, v, acc)
 
     def probe_time(self, travel: float) -> float:
