@@ -324,9 +324,18 @@ def _read_placement(t: Table | None) -> tuple[np.ndarray, np.ndarray]:
 def _read_answers(t: Table | None) -> dict[str, float]:
     if t is None:
         return {}
-    out = {}
-    for key, _ in t.items():
-        out[key] = t._number(t.raw(key), t.where(key), "a number")
+    out: dict[str, float] = {}
+
+    def walk(table: dict, prefix: str) -> None:
+        for key, value in table.items():
+            name = f"{prefix}{key}"
+            if isinstance(value, dict) and "value" not in value:
+                # an unquoted dotted key, WID.SC2 = 3.5, parses as nested tables
+                walk(value, f"{name}.")
+            else:
+                out[name] = t._number(value, t.where(name), "a number")
+
+    walk(dict(t.items()), "")
     return out
 
 

@@ -219,6 +219,11 @@ def test_seed_argument_validation():
         sim.setup_from_dict([1, 2])
 
 
+def test_answers_accept_quoted_and_dotted_names(tmp_path):
+    setup, _ = _load(tmp_path, GOOD + 'LEN.SC2 = 5.0\nZ = { value = 1.0, sigma = 0.0 }\n')
+    assert setup.answers == {"WID.SC2": 3.5, "LEN.SC2": 5.0, "Z": 1.0}
+
+
 def test_data_is_not_modified():
     data = _data()
     before = copy.deepcopy(data)
