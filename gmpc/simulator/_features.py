@@ -18,11 +18,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import MachineError
 from ._config import Table
 from ._form import Form, read_form
 from ._sweep import cone_band, plane_band, sphere_band, swept_triangles
@@ -258,13 +259,23 @@ def _rot_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-@dataclass
 class Feature:
-    """Base of the virtual features (part frame)."""
+    """Base of the virtual features (part frame).
 
-    name: str
-    additive: bool = field(default=True, init=False)
-    faces: tuple[str, ...] = field(default=(), init=False)
+    Attributes
+    ----------
+    name : str
+        The feature's name in the run file.
+    additive : bool
+        False for features that remove material (bores).
+    faces : tuple of str
+        The face names that contacts report.
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.additive = True
+        self.faces: tuple[str, ...] = ()
 
     def touch(self, c0: np.ndarray, a: np.ndarray, r: float, t_max: float,
               z: float) -> list[Touch]:
@@ -696,7 +707,8 @@ class MeshPart(Feature):
                       face="surface")]
 
     def spots(self, face, n, rng, *, r, band, order, margin):
-        raise NotImplementedError  # operator targets on meshes must list their points
+        # The run-file reader makes mesh targets list their points, so this is a guard.
+        raise MachineError(f"manual hits on the mesh {self.name!r} need explicit points.")
 
 
 FEATURE_TYPES = ("block", "plane", "bore", "boss", "sphere", "mesh")
@@ -712,7 +724,9 @@ class ReadContext:
 
     probe_radius: float
     base_dir: Path
-    mesh_cache: dict = field(default_factory=dict)
+
+
+_MESH_CACHE: dict[tuple, np.ndarray] = {}
 
 
 def read_feature(t: Table, ctx: ReadContext) -> Feature:
@@ -867,10 +881,15 @@ def _read_mesh(t: Table, name: str, ctx: ReadContext) -> MeshPart:
     for key in ("lobes", "defects"):
         if t.has(key):
             raise t.fail(key, "is not available for mesh features (only 'roughness').")
-    tri = ctx.mesh_cache.get(str(path))
+    stat = path.stat() if path.is_file() else None
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size) if stat else None
+    tri = _MESH_CACHE.get(key) if key else None
     if tri is None:
         tri = _load_mesh(t, path)
-        ctx.mesh_cache[str(path)] = tri
+        if key:
+            if len(_MESH_CACHE) >= 8:  # Monte Carlo rebuilds set-ups: keep a few meshes
+                _MESH_CACHE.pop(next(iter(_MESH_CACHE)))
+            _MESH_CACHE[key] = tri
     tri = scale * tri
     tri = tri @ _rot_z(rotation).T + origin
     return MeshPart(name, triangles=tri, roughness=rough, source=str(path))
