@@ -4,6 +4,7 @@ The top level holds the names most users need. Subpackages own one concern each:
 
 - :mod:`gmpc.geometry`: least-squares and other fits, rectangles, angles, distances;
 - :mod:`gmpc.io`: reading point files and tables;
+- :mod:`gmpc.separation`: three-probe straightness error separation (ADMsys);
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -40,6 +41,7 @@ from .geometry import (
     level_heights,
     solve_chebyshev_lp,
 )
+from .separation import SeparationResult, separate, simulate_admsys
 
 try:
     __version__ = version("gmpc")
@@ -75,4 +77,7 @@ __all__ = [
     "chebyshev_lp",
     "solve_chebyshev_lp",
     "level_heights",
+    "separate",
+    "SeparationResult",
+    "simulate_admsys",
 ]

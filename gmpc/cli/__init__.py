@@ -15,6 +15,8 @@ __all__ = ["main", "cli"]
 
 _COMMANDS: dict[str, tuple[str, str]] = {
     "fit": ("gmpc.cli._fit", "fit"),
+    "separate": ("gmpc.cli._separate", "separate"),
+    "simulate-admsys": ("gmpc.cli._separate", "simulate_admsys"),
 }
 
 

@@ -18,28 +18,34 @@ class Straightness(Result):
     Attributes
     ----------
     least_squares, minimum_zone : float or None
-        Peak-to-valley about the least-squares line and the width of the minimum zone,
-        in the readings' unit. None when the profile is not determined (or, for the
-        minimum zone, when no minimum-zone line evaluator is available).
+        Peak-to-valley about the least-squares line, and the width of the minimum zone,
+        of the separated profile, in the readings' unit. None when the profile is not
+        determined.
     least_squares_u, minimum_zone_u : float or None
-        Standard uncertainties, from Monte Carlo propagation of the profile covariance
-        (see :attr:`method`). None without a covariance.
+        Standard uncertainties (Monte Carlo from the profile covariance).
+    least_squares_bias, minimum_zone_bias : float or None
+        The estimated upward bias of the value (noise always raises a peak-to-valley
+        on average).
     least_squares_interval, minimum_zone_interval : tuple of float or None
-        95 % coverage intervals for the straightness of the part (the "2 sigma band").
+        The 95 % band ("2 sigma") for the part's straightness:
+        ``value - bias +- 2 sqrt(u^2 + bias^2)``, cut at zero.
     method : str
         How the uncertainty was obtained.
-    draws : int
-        Monte Carlo draws used (0 when none).
+    draws, minimum_zone_draws : int
+        Monte Carlo draws used for each criterion.
     """
 
     least_squares: float | None
     minimum_zone: float | None
     least_squares_u: float | None = None
     minimum_zone_u: float | None = None
+    least_squares_bias: float | None = None
+    minimum_zone_bias: float | None = None
     least_squares_interval: tuple[float, float] | None = None
     minimum_zone_interval: tuple[float, float] | None = None
     method: str = ""
     draws: int = 0
+    minimum_zone_draws: int = 0
 
 
 @result

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import check_int, check_nonnegative, check_positive
 from ..errors import InvalidInputError
 from ._linalg import BlockProblem, Column, LocalColumn, fix_gauges, run_rotation, svd_solve
 from ._model import (
@@ -286,7 +286,7 @@ def _apply_constraint(sv, x, null, col, value):
 def separate(readings: Any, *, spacing: float, model: Any = "complete",
              setup: Any = None, kb: Any = None, kb_std: float | None = None,
              pitch: Any = None, reading_std: float | None = None,
-             draws: int = 2000, rng: Any = 0) -> SeparationResult:
+             draws: int = 1000, mz_draws: int = 200, rng: Any = 0) -> SeparationResult:
     """Separate the part's straightness profile from robot, pitch and zero errors.
 
     Solves the seed's stacked system [C]{P} = {S} (Eqs. 14-20) by a rank-revealing
@@ -321,7 +321,10 @@ def separate(readings: Any, *, spacing: float, model: Any = "complete",
         A known standard deviation of one reading, used for the covariance instead of
         the residual estimate (needed when the runs leave no residual freedom).
     draws : int
-        Monte Carlo draws for the straightness uncertainty (0 to skip).
+        Monte Carlo draws for the least-squares straightness uncertainty (0 to skip).
+    mz_draws : int
+        Draws for the minimum-zone straightness uncertainty (each needs a
+        minimum-zone fit, so fewer; 0 to skip).
     rng : int, Generator or None
         Seed of the Monte Carlo draws (default 0, so that reports are repeatable).
 
@@ -475,9 +478,10 @@ def separate(readings: Any, *, spacing: float, model: Any = "complete",
         kb_determined and t_kb_determined, sigma_used)
 
     # Plain words.
-    null_space, conventions = _describe(
+    null_space, remedies, conventions = _describe(
         sol, null, harmful, x, fixed, remaining, determined, kb_determined, counts,
         signs, kb_in, mod, delta_given is not None, gauge_dim, t_null_dim)
+    notes.extend(remedies)
     if constraint is not None and constraint.kind == "estimable":
         free = constraint.free_estimate / (1.0 if counts["v"] == 1 else math.sqrt(m))
         if sigma_used is not None:
@@ -507,8 +511,9 @@ def separate(readings: Any, *, spacing: float, model: Any = "complete",
 
     positions = spacing * np.arange(n_p, dtype=float)
     straight = evaluate_straightness(
-        positions, profile, factor, kb_factor, determined=determined, draws=draws,
-        rng=rng)
+        positions, profile, factor, kb_factor, determined=determined,
+        draws=check_int(draws, name="draws", minimum=0),
+        mz_draws=check_int(mz_draws, name="mz_draws", minimum=0), rng=rng)
     robot, pitch_out, lines = _unpack(params, lay, n, counts, delta_given)
     return SeparationResult(
         model=mod.describe(),
@@ -658,7 +663,7 @@ def _kb_report(sol, sv, tmap, tvec, x, tx, counts, kb_in, kb_v0, determined, sig
         return None, None, "assumed zero"
     source = kb_in[2] if kb_in is not None else "estimated"
     if not determined:
-        return None, None, source
+        return None, None, "not determined"
     kcols = [(n_p + j, k) for j, k in enumerate(sol.core_keys) if k.group == "kB"]
     if counts["v"] == 1 or m == 1:
         col = kcols[0][0]
@@ -712,8 +717,9 @@ def _kb_report(sol, sv, tmap, tvec, x, tx, counts, kb_in, kb_v0, determined, sig
 
 def _describe(sol, null, harmful, x, fixed, remaining, determined, kb_determined, counts,
               signs, kb_in, mod, pitch_given, gauge_dim, t_null_dim):
-    """The null space in plain words, and the conventions used for the gauges."""
-    null_space = []
+    """The null space in plain words, remedies, and the conventions used for the gauges."""
+    null_space: list[str] = []
+    remedies: list[str] = []
     n_p = sol.core.n_profile
     if not determined:
         shapes = harmful[:n_p]
@@ -741,18 +747,20 @@ def _describe(sol, null, harmful, x, fixed, remaining, determined, kb_determined
         text += "determined."
         null_space.append(text)
         hints = []
+        reversed_runs = bool(np.any(signs < 0))
         if kb_in is None and counts["v"] != 0:
             hints.append("a k_B calibrated on a reference artefact of known profile")
-        if np.any(signs < 0) and counts["v"] == "M" or (np.any(signs < 0)
-                                                          and counts["v"] == sol.m > 1):
-            hints.append("sharing k_B between the normal and reversed runs (v = 1)")
-        elif not np.any(signs < 0):
-            hints.append("a run with the part or the probe head reversed and k_B shared "
-                         "(v = 1)")
+        if reversed_runs and counts["v"] == sol.m > 1:
+            hints.append("one k_B shared by the normal and reversed runs (v = 1), so "
+                         "that the reversed runs can fix it")
+        elif not reversed_runs:
+            hints.append("a run with the part or the probe head reversed, with k_B shared "
+                         "between runs (v = 1)")
         if not pitch_given:
             hints.append("a measured pitch")
         if hints:
-            null_space.append("Any of these determines it: " + "; ".join(hints) + ".")
+            remedies.append("Any of these would determine the parabola: " +
+                            "; ".join(hints) + ".")
     elif not kb_determined and counts["v"] != 0:
         null_space.append("k_B is not determined by these runs (the profile does not "
                           "depend on it).")
@@ -765,7 +773,7 @@ def _describe(sol, null, harmful, x, fixed, remaining, determined, kb_determined
     if gauge_dim:
         conventions.append(f"{gauge_dim} gauge direction(s) of [C] are fixed this way; "
                            "they change no reported profile value.")
-    return null_space, conventions
+    return null_space, remedies, conventions
 
 
 def _optimality(c, s, params, lay, counts, constrained):

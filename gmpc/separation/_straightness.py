@@ -1,4 +1,25 @@
-"""Straightness of a separated profile, by least squares and minimum zone, with uncertainty."""
+"""Straightness of a separated profile, by least squares and minimum zone, with uncertainty.
+
+The profile's uncertainty is Gaussian and exactly known from the solve (its covariance).
+Straightness is not linear in the profile: it is a peak-to-valley (least squares) or a
+zone width (minimum zone). Both are convex functions of the profile, so noise can only
+raise them on average: a straightness computed from a noisy profile is biased upwards,
+most for a nearly flat part (the seed's granite: 3.9 um measured against 1.5 um).
+
+So the uncertainty is propagated by Monte Carlo (GUM Supplement 1) and the bias is
+treated explicitly:
+
+- draws ``P* = P + e`` and ``P** = P* + e'`` (e, e' independent, from the covariance);
+- ``u`` is the standard deviation of f(P*);
+- the bias at the estimate, ``b1 = mean f(P*) - f(P)``, understates the bias at the
+  truth (the estimate is rougher than the truth, and the bias of a convex function
+  shrinks as the profile roughens); one step of Richardson extrapolation with the
+  second level, ``b = 2 b1 - mean(f(P**) - f(P*))`` (a fast double bootstrap),
+  corrects for that;
+- the 95 % band ("2 sigma") is ``f(P) - b +- 2 sqrt(u^2 + b^2)``, cut at zero: the
+  corrected value with the bias also counted as an uncertainty, as is usual for a
+  correction known only from a model.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +27,8 @@ import numpy as np
 
 from ._results import Straightness
 
-__all__ = ["evaluate_straightness", "straightness_values", "has_minimum_zone"]
+__all__ = ["evaluate_straightness", "straightness_values", "has_minimum_zone",
+           "ls_peak_to_valley"]
 
 
 def has_minimum_zone() -> bool:
@@ -27,51 +49,68 @@ def straightness_values(positions: np.ndarray, profile: np.ndarray, *,
     return ls, mz
 
 
-def evaluate_straightness(positions, profile, factor, kb_factor, *, determined, draws, rng):
-    """Straightness values and their Monte Carlo uncertainty.
+def ls_peak_to_valley(positions: np.ndarray, profiles: np.ndarray) -> np.ndarray:
+    """Peak-to-valley about the least-squares line, for many profiles (columns) at once.
 
-    The profile's uncertainty is ``factor @ z (+ kb_factor w)`` with standard normal z
-    and w. Straightness is not linear in the profile (it is a peak-to-valley), so the
-    uncertainty is propagated by Monte Carlo (GUM Supplement 1) rather than by a
-    derivative.
+    Deviations are taken normal to the positions axis. For profiles whose slope is tiny
+    (um over mm), this equals the orthogonal least-squares straightness of
+    :func:`gmpc.fit_line` to a relative 1e-12 or better.
     """
+    x = positions - positions.mean()
+    resid = profiles - profiles.mean(axis=0)
+    resid = resid - np.outer(x, (x @ resid) / (x @ x))
+    return resid.max(axis=0) - resid.min(axis=0)
+
+
+def _band(value: float, first: np.ndarray, second: np.ndarray):
+    u = float(np.std(first, ddof=1))
+    b1 = float(first.mean()) - value
+    b = max(0.0, 2.0 * b1 - float((second - first).mean()))
+    half = 2.0 * float(np.hypot(u, b))
+    centre = value - b
+    return u, b, (max(0.0, centre - half), centre + half)
+
+
+def evaluate_straightness(positions, profile, factor, kb_factor, *, determined, draws,
+                          mz_draws, rng) -> Straightness:
+    """Straightness values, their standard uncertainties, biases and 95 % bands."""
     if not determined:
         return Straightness(least_squares=None, minimum_zone=None,
                             method="not determined: the profile is known only up to "
                                    "shapes the readings cannot see")
     mz_ok = has_minimum_zone()
     ls, mz = straightness_values(positions, profile, minimum_zone=mz_ok)
-    if factor is None or draws <= 0:
+    if factor is None or draws <= 1:
         return Straightness(least_squares=ls, minimum_zone=mz,
                             method="no uncertainty (no covariance)" if factor is None
                             else "no uncertainty requested")
     gen = np.random.default_rng(rng)
-    z = gen.standard_normal((factor.shape[1], draws))
-    sample = profile[:, None] + factor @ z
-    if kb_factor is not None:
-        sample += np.outer(kb_factor, gen.standard_normal(draws))
-    ls_d = np.empty(draws)
-    mz_d = np.empty(draws) if mz_ok else None
-    for k in range(draws):
-        a, b = straightness_values(positions, sample[:, k], minimum_zone=mz_ok)
-        ls_d[k] = a
-        if mz_ok:
-            mz_d[k] = b
 
-    def summary(value, d):
-        if d is None:
-            return None, None
-        # Basic (reverse-percentile) bootstrap interval: the spread of the draws around
-        # the estimate mirrors the estimate's spread around the truth, which corrects
-        # the upward bias of a peak-to-valley of noisy values.
-        lo, hi = np.quantile(d, [0.025, 0.975])
-        interval = (max(0.0, 2 * value - hi), max(0.0, 2 * value - lo))
-        return float(np.std(d, ddof=1)), (float(interval[0]), float(interval[1]))
+    def noise(count):
+        e = factor @ gen.standard_normal((factor.shape[1], count))
+        if kb_factor is not None:
+            e += np.outer(kb_factor, gen.standard_normal(count))
+        return e
 
-    ls_u, ls_i = summary(ls, ls_d)
-    mz_u, mz_i = summary(mz, mz_d) if mz_ok else (None, None)
-    return Straightness(least_squares=ls, minimum_zone=mz, least_squares_u=ls_u,
-                        minimum_zone_u=mz_u, least_squares_interval=ls_i,
-                        minimum_zone_interval=mz_i,
-                        method="Monte Carlo propagation of the profile covariance, "
-                               "basic bootstrap 95 % interval", draws=int(draws))
+    e1, e2 = noise(draws), noise(draws)
+    first = profile[:, None] + e1
+    second = first + e2
+    ls_u, ls_b, ls_i = _band(ls, ls_peak_to_valley(positions, first),
+                             ls_peak_to_valley(positions, second))
+    mz_u = mz_b = mz_i = None
+    used_mz = 0
+    if mz_ok and mz_draws > 1:
+        used_mz = min(int(mz_draws), draws)
+        f_mz = np.empty(used_mz)
+        s_mz = np.empty(used_mz)
+        for k in range(used_mz):
+            f_mz[k] = straightness_values(positions, first[:, k], minimum_zone=True)[1]
+            s_mz[k] = straightness_values(positions, second[:, k], minimum_zone=True)[1]
+        mz_u, mz_b, mz_i = _band(mz, f_mz, s_mz)
+    return Straightness(
+        least_squares=ls, minimum_zone=mz, least_squares_u=ls_u, minimum_zone_u=mz_u,
+        least_squares_bias=ls_b, minimum_zone_bias=mz_b,
+        least_squares_interval=ls_i, minimum_zone_interval=mz_i,
+        method="Monte Carlo from the profile covariance; bias by a fast double "
+               "bootstrap; band = value - bias +- 2 sqrt(u^2 + bias^2)",
+        draws=int(draws), minimum_zone_draws=used_mz)
