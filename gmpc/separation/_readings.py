@@ -90,7 +90,7 @@ def as_reading_array(readings: Any, *, name: str = "readings") -> np.ndarray:
         j, i, q = (int(v) for v in np.argwhere(bad)[0])
         raise InvalidInputError(
             f"{name} must be finite, but run {j + 1}, position {i + 1}, sensor "
-            f"{'ABC'[q]} is {arr[j, i, q]!r}."
+            f"{'ABC'[q]} is {float(arr[j, i, q])}."
         )
     return arr
 

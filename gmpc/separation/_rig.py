@@ -90,8 +90,8 @@ class AdmsysRig(Result):
         Standard deviation of a run-to-run change of each zero error.
     noise : float
         Standard deviation of the LVDT noise on each reading.
-    adc_bits : int
-        A/D resolution (the seed: 12 bits).
+    adc_bits : int or None
+        A/D resolution (the seed: 12 bits); None for an ideal converter.
     adc_range : float
         A/D range, centred on zero (the seed: 600 um).
     misalignment : tuple of float
@@ -110,7 +110,7 @@ class AdmsysRig(Result):
     zero_errors: tuple[float, float, float] = (12.0, -7.5, 4.0)
     zero_drift: float = 0.0
     noise: float = 0.3
-    adc_bits: int = 12
+    adc_bits: int | None = 12
     adc_range: float = 600.0
     misalignment: tuple[float, float] = (5.0, 0.4)
 
@@ -131,8 +131,9 @@ class AdmsysRig(Result):
             )
         for key in ("robot_random", "pitch_error", "pitch_random", "zero_drift", "noise"):
             check_nonnegative(getattr(self, key), name=key)
-        object.__setattr__(self, "adc_bits",
-                           check_int(self.adc_bits, name="adc_bits", minimum=1, maximum=32))
+        if self.adc_bits is not None:
+            object.__setattr__(self, "adc_bits", check_int(self.adc_bits, name="adc_bits",
+                                                           minimum=1, maximum=32))
         check_positive(self.adc_range, name="adc_range")
         if len(self.zero_errors) != 3:
             raise InvalidInputError(
@@ -151,8 +152,8 @@ class AdmsysRig(Result):
 
     @property
     def adc_step(self) -> float:
-        """One A/D level, in um."""
-        return self.adc_range / 2 ** self.adc_bits
+        """One A/D level, in um (0 for an ideal converter)."""
+        return 0.0 if self.adc_bits is None else self.adc_range / 2 ** self.adc_bits
 
 
 @result
@@ -276,7 +277,8 @@ def simulate_admsys(artefact: Any = "artefact1", *, rig: AdmsysRig | None = None
             "robot_error, the artefact or the zero errors."
         )
     step = rig.adc_step
-    values = np.round(values / step) * step
+    if step > 0:
+        values = np.round(values / step) * step
     readings = ThreeProbeReadings(values=values, setup=tuple(setups),
                                   direction=tuple(directions),
                                   runs=tuple(str(j + 1) for j in range(m)))

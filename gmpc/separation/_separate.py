@@ -849,18 +849,21 @@ def calibrate_kb(readings: Any, reference_profile: Any, *, model: Any = "complet
         raise InvalidInputError("the reference readings do not determine k_B.")
     scale = 1.0 if counts["v"] == 1 else math.sqrt(m)
     value = float(sv.x[col, 0]) / scale
-    rank_c = sv.rank + n * sol.core.local_rank
-    rss = float(sv.rss.sum())
+    # The reading noise is estimated from the runs' scatter about their mean (the
+    # rotated runs beyond the core): an error of the reference profile is the same in
+    # every run, so it cannot inflate that estimate (it is counted in std_reference).
+    c = sol.core.rhs.shape[1]
     if sol.template is not None:
-        rank_c += (m - sol.core.rhs.shape[1]) * (
-            sol.t_svd.rank + n * sol.template.local_rank)
-        rss += float(sol.t_svd.rss.sum())
-    dof = 3 * n * m - rank_c
+        reps = m - c
+        dof = reps * (3 * n - sol.t_svd.rank - n * sol.template.local_rank)
+        rss = float(sol.t_svd.rss.sum())
+    else:
+        dof = 3 * n * c - sv.rank - n * sol.core.local_rank
+        rss = float(sv.rss.sum())
     sigma = math.sqrt(rss / dof) if dof > 0 else None
     w = sv.pinv_apply(np.eye(sv.u.shape[0]))[col] / scale  # k_B = w . y_red
     std_readings = sigma * float(np.linalg.norm(w)) if sigma is not None else float("nan")
     # Sensitivity to the reference profile, through the projected readings.
-    c = sol.core.rhs.shape[1]
     shared = np.zeros(c)
     shared[0] = math.sqrt(m)
     weights = (sol.u.T @ signs)[:c]

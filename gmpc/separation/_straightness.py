@@ -52,9 +52,10 @@ def straightness_values(positions: np.ndarray, profile: np.ndarray, *,
 def ls_peak_to_valley(positions: np.ndarray, profiles: np.ndarray) -> np.ndarray:
     """Peak-to-valley about the least-squares line, for many profiles (columns) at once.
 
-    Deviations are taken normal to the positions axis. For profiles whose slope is tiny
-    (um over mm), this equals the orthogonal least-squares straightness of
-    :func:`gmpc.fit_line` to a relative 1e-12 or better.
+    Deviations are taken normal to the positions axis. The orthogonal least-squares
+    straightness of :func:`gmpc.fit_line` differs from it by a relative amount of
+    about slope^2 / 2: 1e-10 for the Monte Carlo draws here (a few um of noise about a
+    line-free profile over hundreds of mm).
     """
     x = positions - positions.mean()
     resid = profiles - profiles.mean(axis=0)
