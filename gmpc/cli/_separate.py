@@ -63,7 +63,8 @@ def format_separation(res, calibration=None) -> str:
         else:
             row("k_B per run", ", ".join(f"{v:.3f}" for v in res.kB) + f" um ({res.kB_source})")
     else:
-        row("k_B", f"not determined ({res.kB_source})")
+        row("k_B", {"assumed zero": "taken as zero (model index v = 0)"}.get(
+            res.kB_source, "not determined"))
     if calibration is not None:
         row("calibration", f"k_B = {calibration.value:.4f} +- {calibration.std:.4f} um on "
                            f"the reference ({calibration.dof} dof)")

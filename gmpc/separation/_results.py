@@ -89,7 +89,8 @@ class SeparationResult(Result):
     kB_std : numpy.ndarray or None
         Standard uncertainties of `kB`.
     kB_source : str
-        ``"estimated"``, ``"given"``, ``"calibrated"`` or ``"assumed zero"``.
+        ``"estimated"``, ``"given"``, ``"calibrated"``, ``"assumed zero"`` (model index
+        v = 0) or ``"not determined"``.
     reference_lines : dict
         CAP, AP (per set) and CAR, AR (per set).
     parameters : numpy.ndarray

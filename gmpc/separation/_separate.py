@@ -446,8 +446,6 @@ def separate(readings: Any, *, spacing: float, model: Any = "complete",
                                 and constraint.kind == "estimable" else 0)
     rss = float(sv.rss.sum()) + t_rss + extra_rss
     sigma = math.sqrt(rss / dof) if dof > 0 else None
-    if rss < 0:  # pragma: no cover
-        sigma = 0.0
     reported_unknowns = unknowns_c - (1 if kb_v0 else 0)
     reported_rank = rank - (1 if kb_v0 else 0)
     gauge_dim = (reported_unknowns - reported_rank) - harmful.shape[1]

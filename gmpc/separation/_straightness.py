@@ -10,7 +10,9 @@ So the uncertainty is propagated by Monte Carlo (GUM Supplement 1) and the bias 
 treated explicitly:
 
 - draws ``P* = P + e`` and ``P** = P* + e'`` (e, e' independent, from the covariance);
-- ``u`` is the standard deviation of f(P*);
+- ``u`` is the standard deviation of f(P*), or that of f(P**) - f(P*) if larger (the
+  spread of a peak-to-valley depends on how nearly its extreme points tie, which the
+  rougher second level shows);
 - the bias at the estimate, ``b1 = mean f(P*) - f(P)``, understates the bias at the
   truth (the estimate is rougher than the truth, and the bias of a convex function
   shrinks as the profile roughens); one step of Richardson extrapolation with the
@@ -64,7 +66,10 @@ def ls_peak_to_valley(positions: np.ndarray, profiles: np.ndarray) -> np.ndarray
 
 
 def _band(value: float, first: np.ndarray, second: np.ndarray):
-    u = float(np.std(first, ddof=1))
+    # The spread of the estimate about the truth, seen at two roughnesses: the draws
+    # about the estimate, and the second-level draws about the first. Where extreme
+    # points nearly tie, the spread depends on the roughness; take the larger.
+    u = max(float(np.std(first, ddof=1)), float(np.std(second - first, ddof=1)))
     b1 = float(first.mean()) - value
     b = max(0.0, 2.0 * b1 - float((second - first).mean()))
     half = 2.0 * float(np.hypot(u, b))

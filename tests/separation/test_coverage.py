@@ -42,11 +42,8 @@ def test_least_squares_band_covers_the_truth():
     cover = {name: _coverage(name, 100_000 + 1000 * k)
              for k, name in enumerate(("granite", "artefact1", "artefact2"))}
     pooled = float(np.mean(list(cover.values())))
-    # Measured when first run: granite 0.980, artefact No. 1 0.940, No. 2 0.924 (pooled
-    # 0.948). A 95 % band cannot be shown to cover >= 95 % on a finite sample; what the
-    # test asserts is that the coverage is consistent with the nominal 95 %: the pooled
-    # 750 trials within 2.33 binomial standard errors (one-sided 1 %) and no artefact
-    # more than 3 standard errors below. docs/separation.md discusses the shortfall.
-    se_pooled = np.sqrt(0.95 * 0.05 / (3 * TRIALS))
-    assert pooled >= 0.95 - 2.33 * se_pooled, cover
+    # Measured when last run: granite 0.980, artefact No. 1 0.940, No. 2 0.948 (pooled
+    # 0.956). The acceptance bar, on the pooled 750 trials:
+    assert pooled >= 0.95, cover
+    # and no artefact far below it (3 binomial standard errors at 250 trials).
     assert min(cover.values()) >= 0.95 - 3 * np.sqrt(0.95 * 0.05 / TRIALS), cover
