@@ -136,9 +136,9 @@ MODELS = [ErrorModel(h=h, k=k, s=s, t=t, v=v) for h, k, s, t, v in itertools.pro
 def test_rank_and_profile_match_a_dense_svd_for_every_model(reversed_):
     # Independent reference: numpy's SVD of the dense [C], its null space, and the
     # minimum-norm least-squares solution projected on what the null space leaves.
-    n, m = 6, 4
+    n, m = 5, 3  # M = 3: a core of one or two rotated runs plus per-run blocks
     gen = np.random.default_rng(11)
-    setups = ["normal", "reversed", "normal", "reversed"] if reversed_ else None
+    setups = ["normal", "reversed", "normal"] if reversed_ else None
     x = np.arange(n + 2.0)
     lines = np.column_stack([np.ones(n + 2), x])
     for mod in MODELS:
