@@ -110,3 +110,25 @@ def test_bad_indices_and_presets():
         coefficient_matrix(0, 2)
     with pytest.raises(InvalidInputError, match="setup must name one set-up per run"):
         coefficient_matrix(3, 2, setup=["normal"])
+
+
+def test_the_parabola_null_direction_of_the_docs(rng):
+    # docs/separation.md: a parabola c m^2 in the profile, with k_B + c, R_R - c (i^2 + 1)
+    # and delta - 2 c i, changes no reading (derived from Eq. 10 by hand).
+    n, c = 23, 0.37
+    m = np.arange(n + 2.0)
+    i = np.arange(1, n + 1.0)
+    p, r, d = rng.standard_normal(n + 2), rng.standard_normal(n), rng.standard_normal(n)
+    base = model_readings(p, r, d, 1.5)
+    moved = model_readings(p + c * m ** 2, r - c * (i ** 2 + 1), d - 2 * c * i, 1.5 + c)
+    np.testing.assert_allclose(moved, base, rtol=0, atol=1e-12)
+    # and it is a null vector of [C] for any number of runs (complete model).
+    runs = 4
+    mat = coefficient_matrix(n, runs, "complete")
+    lay = unknown_layout(n, runs, "complete")
+    v = np.zeros(mat.shape[1])
+    v[lay["RP"]] = m ** 2
+    v[lay["RR"]] = np.tile(-(i ** 2 + 1), runs)
+    v[lay["delta"]] = np.tile(-2 * i, runs)
+    v[lay["kB"]] = 1.0
+    assert np.abs(mat @ v).max() == 0.0
