@@ -6,6 +6,8 @@ The top level holds the names most users need. Subpackages own one concern each:
 - :mod:`gmpc.io`: reading point files and tables;
 - :mod:`gmpc.planning`: how many points to probe and where;
 - :mod:`gmpc.stats`: intervals, tolerance factors, capability, acceptance decisions;
+- :mod:`gmpc.simulator`: the simulated CMM and its virtual parts;
+- :mod:`gmpc.separation`: three-probe straightness error separation (ADMsys);
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -27,6 +29,7 @@ from .geometry import (
     RectangleResult,
     SphereFit,
     angle_between,
+    chebyshev_lp,
     distance_between_lines,
     distance_point_line,
     distance_point_plane,
@@ -38,6 +41,8 @@ from .geometry import (
     fit_plane,
     fit_sphere,
     intersect_lines,
+    level_heights,
+    solve_chebyshev_lp,
 )
 
 try:
@@ -71,8 +76,12 @@ __all__ = [
     "distance_point_plane",
     "distance_between_lines",
     "intersect_lines",
+    "chebyshev_lp",
+    "solve_chebyshev_lp",
+    "level_heights",
     "planning",
     "stats",
+    "separation",
     "plan_points",
     "PointPlan",
     "detection_probability",
@@ -83,10 +92,18 @@ __all__ = [
     "Decision",
     "Verdict",
     "reference_interval",
+    "separate",
+    "SeparationResult",
+    "simulate_admsys",
 ]
 
-# Planning and statistics load scipy.stats (about 0.6 s), so they are imported on first use.
+# Planning, statistics and separation load scipy.stats or scipy.sparse (about 0.6 s),
+# so they are imported on first use.
 _LAZY = {
+    "separation": "gmpc.separation",
+    "separate": "gmpc.separation",
+    "SeparationResult": "gmpc.separation",
+    "simulate_admsys": "gmpc.separation",
     "planning": "gmpc.planning",
     "stats": "gmpc.stats",
     "plan_points": "gmpc.planning",
@@ -103,7 +120,7 @@ _LAZY = {
 
 
 def __getattr__(name: str):
-    """Import the planning and statistics names on first use (PEP 562)."""
+    """Import the planning, statistics and separation names on first use (PEP 562)."""
     if name in _LAZY:
         import importlib
 

@@ -20,6 +20,8 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "stats": ("gmpc.cli._stats", "stats"),
     "accept": ("gmpc.cli._accept", "accept"),
     "part": ("gmpc.cli._part", "part"),
+    "separate": ("gmpc.cli._separate", "separate"),
+    "simulate-admsys": ("gmpc.cli._separate", "simulate_admsys"),
 }
 
 

@@ -38,6 +38,7 @@ __all__ = [
     "sphere_least_squares",
     "cylinder_least_squares",
     "circle2d_core",
+    "project_to_plane",
 ]
 
 # Relative thickness below which points count as exactly collinear or coplanar.
@@ -316,6 +317,19 @@ def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
     return centre, radius, resid, a, g, iters, scale, angles
 
 
+def project_to_plane(points: np.ndarray, *, feature: str = "circle"):
+    """Coordinates of 3-D points in their least-squares plane, as NIST fits 3-D circles.
+
+    Returns ``(uv, origin, e1, e2, normal)``: ``origin + u e1 + v e2`` is the projection
+    of each point, and `normal` has its largest component positive.
+    """
+    pc, cols, _, _, normal, e1, _ = _plane_axes(points, feature=feature)
+    normal = orient_largest_positive(normal)
+    e2 = np.cross(normal, e1)
+    uv = np.column_stack([combine(cols, e1), combine(cols, e2)])
+    return uv, pc, e1, e2, normal
+
+
 def circle_least_squares(points: np.ndarray) -> CircleFit:
     """Least-squares circle; 3-D points are fitted in their least-squares plane."""
     n, d = points.shape
@@ -323,10 +337,7 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
         uv = points
         normal = None
     else:
-        pc, cols, _, _, normal, e1, _ = _plane_axes(points, feature="circle")
-        normal = orient_largest_positive(normal)
-        e2 = np.cross(normal, e1)
-        uv = np.column_stack([combine(cols, e1), combine(cols, e2)])
+        uv, pc, e1, e2, normal = project_to_plane(points)
     centre2, radius, resid, a, g, iters, scale, angles = circle2d_core(uv)
     if d == 2:
         centre = centre2
