@@ -6,6 +6,8 @@ The top level holds the names most users need. Subpackages own one concern each:
 - :mod:`gmpc.io`: reading point files and tables;
 - :mod:`gmpc.planning`: how many points to probe and where;
 - :mod:`gmpc.stats`: intervals, tolerance factors, capability, acceptance decisions;
+- :mod:`gmpc.simulator`: the simulated CMM and its virtual parts;
+- :mod:`gmpc.separation`: three-probe straightness error separation (ADMsys);
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -79,6 +81,7 @@ __all__ = [
     "level_heights",
     "planning",
     "stats",
+    "separation",
     "plan_points",
     "PointPlan",
     "detection_probability",
@@ -89,13 +92,21 @@ __all__ = [
     "Decision",
     "Verdict",
     "reference_interval",
+    "separate",
+    "SeparationResult",
+    "simulate_admsys",
     "interpreter",
     "load_program",
     "run_program",
 ]
 
-# Planning and statistics load scipy.stats (about 0.6 s), so they are imported on first use.
+# Planning, statistics and separation load scipy.stats or scipy.sparse (about 0.6 s),
+# so they are imported on first use.
 _LAZY = {
+    "separation": "gmpc.separation",
+    "separate": "gmpc.separation",
+    "SeparationResult": "gmpc.separation",
+    "simulate_admsys": "gmpc.separation",
     "planning": "gmpc.planning",
     "stats": "gmpc.stats",
     "plan_points": "gmpc.planning",
@@ -115,7 +126,7 @@ _LAZY = {
 
 
 def __getattr__(name: str):
-    """Import the planning, statistics and interpreter names on first use (PEP 562)."""
+    """Import the planning, statistics, separation and interpreter names on first use."""
     if name in _LAZY:
         import importlib
 

@@ -43,6 +43,7 @@ def as_points(
     min_points: int = 1,
     feature: str | None = None,
     min_distinct: int | None = None,
+    copy: bool = True,
 ) -> np.ndarray:
     """Return `points` as a fresh C-contiguous float64 array of shape (n, d).
 
@@ -60,11 +61,14 @@ def as_points(
         The feature being fitted, used in the "too few points" message.
     min_distinct : int, optional
         The least number of distinct rows; defaults to `min_points`.
+    copy : bool
+        Always copy. With False, a float64 C-contiguous input is returned as is, and
+        the caller must not modify it.
 
     Returns
     -------
     numpy.ndarray
-        A copy, so callers may modify it.
+        The points, as float64 of shape (n, d).
 
     Raises
     ------
@@ -75,7 +79,7 @@ def as_points(
     """
     dims = tuple(dims)
     try:
-        arr = np.array(points, dtype=np.float64, copy=True)
+        arr = np.array(points, dtype=np.float64, copy=True if copy else None)
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(
             f"{name} must be an array of numbers, got {type(points).__name__} "
@@ -117,15 +121,9 @@ def as_points(
 
 def count_distinct(points: np.ndarray, *, at_least: int | None = None) -> int:
     """Count the distinct rows of `points`, stopping early once `at_least` are found."""
-    n = points.shape[0]
-    if at_least is not None and n > 4 * at_least:
-        # Cheap path for big inputs: a few distinct rows are usually found at once.
-        first = points[0]
-        others = np.flatnonzero(np.any(points != first, axis=1))
-        if others.size == 0:
-            return 1
-        sample = points[np.unique(np.concatenate(([0], others[: 4 * at_least])))]
-        found = np.unique(sample, axis=0).shape[0]
+    if at_least is not None and points.shape[0] > 64:
+        # Cheap path for big inputs: the first rows are usually distinct enough.
+        found = len({tuple(row) for row in points[:64].tolist()})
         if found >= at_least:
             return found
     return int(np.unique(points, axis=0).shape[0])

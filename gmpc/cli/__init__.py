@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import click
 
+from .. import __version__
 from ._common import GmpcGroup
 
 __all__ = ["main", "cli"]
@@ -18,6 +19,9 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "plan": ("gmpc.cli._plan", "plan"),
     "stats": ("gmpc.cli._stats", "stats"),
     "accept": ("gmpc.cli._accept", "accept"),
+    "part": ("gmpc.cli._part", "part"),
+    "separate": ("gmpc.cli._separate", "separate"),
+    "simulate-admsys": ("gmpc.cli._separate", "simulate_admsys"),
     "run": ("gmpc.cli._run", "run"),
     "check": ("gmpc.cli._run", "check"),
 }
@@ -27,7 +31,7 @@ _COMMANDS: dict[str, tuple[str, str]] = {
              context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("-v", "--verbose", is_flag=True,
               help="Show full tracebacks for errors (for bug reports).")
-@click.version_option(package_name="gmpc", prog_name="gmpc")
+@click.version_option(version=__version__, prog_name="gmpc")
 @click.pass_context
 def cli(ctx: click.Context, verbose: bool) -> None:
     """gmpc: plan CMM inspections, evaluate form tolerances, decide acceptance."""

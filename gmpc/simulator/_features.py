@@ -18,12 +18,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq
 
+from ..errors import MachineError
 from ._config import Table
 from ._form import Form, read_form
 from ._sweep import cone_band, plane_band, sphere_band, swept_triangles
@@ -102,7 +102,7 @@ class _Surface:
     def band(self, c0, a, dist):  # pragma: no cover - interface
         raise NotImplementedError
 
-    def measure(self, c):  # pragma: no cover - interface
+    def measure(self, c, full=True):  # pragma: no cover - interface
         raise NotImplementedError
 
     def valid(self, foot) -> bool:  # pragma: no cover - interface
@@ -137,7 +137,7 @@ class _Surface:
 
         def gap(t: np.ndarray) -> np.ndarray:
             c = c0 + np.multiply.outer(t, a)
-            dist, _, _, coords = self.measure(c)
+            dist, coords = self.measure(c, full=False)
             return dist - r - form.deviation(*coords) - extra
 
         k = int(min(128, max(8, math.ceil(8.0 * (hi - lo) / (2.0 * wide)))))
@@ -152,6 +152,8 @@ class _Surface:
                 return None  # already inside at the start: no approach from free space
             t = float(ts[0])
         else:
+            from scipy.optimize import brentq  # scipy.optimize is slow to import
+
             t = brentq(lambda s: float(gap(np.array([s]))[0]), ts[i - 1], ts[i],
                        xtol=1e-15 * (1.0 + abs(ts[i])), rtol=1e-15)
         c = c0 + t * a
@@ -170,12 +172,14 @@ class _PlaneSurface(_Surface):
     def band(self, c0, a, dist):
         return plane_band(c0, a, self.p, self.n, dist)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         dist = (c - self.p) @ self.n
         foot = c - dist[:, None] * self.n
         rel = foot - self.origin
-        normal = np.broadcast_to(self.n, c.shape)
-        return dist, foot, normal, (rel @ self.u, rel @ self.v)
+        coords = (rel @ self.u, rel @ self.v)
+        if not full:
+            return dist, coords
+        return dist, foot, np.broadcast_to(self.n, c.shape), coords
 
     def valid(self, foot):
         return self._valid(foot)
@@ -195,23 +199,29 @@ class _ConeSurface(_Surface):
         r0 = self.r0 - shift if self.inner else self.r0 + shift
         return cone_band(c0, a, self.q, _Z, r0, self.k, inner=self.inner)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         rel = c - self.q
         h = rel[:, 2]
         x, y = rel[:, 0], rel[:, 1]
         rho = np.hypot(x, y)
-        safe = np.where(rho > 0.0, rho, 1.0)
-        ex, ey = np.where(rho > 0.0, x / safe, 1.0), np.where(rho > 0.0, y / safe, 0.0)
         k, s = self.k, self.s
         off = (rho - (self.r0 + k * h)) / s
+        theta = np.arctan2(y, x)
+        if not full:
+            return (-off if self.inner else off), (theta,)
+        safe = np.where(rho > 0.0, rho, 1.0)
+        ex, ey = np.where(rho > 0.0, x / safe, 1.0), np.where(rho > 0.0, y / safe, 0.0)
         rho_f = rho - off / s
         h_f = h + off * k / s
-        foot = np.column_stack([self.q[0] + rho_f * ex, self.q[1] + rho_f * ey,
-                                self.q[2] + h_f])
-        nrm = np.column_stack([ex / s, ey / s, np.full_like(h, -k / s)])
+        foot = np.empty_like(c)
+        foot[:, 0] = self.q[0] + rho_f * ex
+        foot[:, 1] = self.q[1] + rho_f * ey
+        foot[:, 2] = self.q[2] + h_f
+        nrm = np.empty_like(c)
+        nrm[:, 0], nrm[:, 1], nrm[:, 2] = ex / s, ey / s, -k / s
         if self.inner:
             off, nrm = -off, -nrm
-        return off, foot, nrm, (np.arctan2(ey, ex),)
+        return off, foot, nrm, (theta,)
 
     def valid(self, foot):
         h = foot[2] - self.q[2]
@@ -226,14 +236,15 @@ class _SphereSurface(_Surface):
     def band(self, c0, a, dist):
         return sphere_band(c0, a, self.c, self.radius + dist)
 
-    def measure(self, c):
+    def measure(self, c, full=True):
         rel = c - self.c
         rho = np.linalg.norm(rel, axis=1)
         unit = rel / np.where(rho > 0.0, rho, 1.0)[:, None]
-        foot = self.c + self.radius * unit
         az = np.arctan2(unit[:, 1], unit[:, 0])
         el = np.arcsin(np.clip(unit[:, 2], -1.0, 1.0))
-        return rho - self.radius, foot, unit, (az, el)
+        if not full:
+            return rho - self.radius, (az, el)
+        return rho - self.radius, self.c + self.radius * unit, unit, (az, el)
 
     def valid(self, foot):
         return True
@@ -248,13 +259,23 @@ def _rot_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-@dataclass
 class Feature:
-    """Base of the virtual features (part frame)."""
+    """Base of the virtual features (part frame).
 
-    name: str
-    additive: bool = field(default=True, init=False)
-    faces: tuple[str, ...] = field(default=(), init=False)
+    Attributes
+    ----------
+    name : str
+        The feature's name in the run file.
+    additive : bool
+        False for features that remove material (bores).
+    faces : tuple of str
+        The face names that contacts report.
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.additive = True
+        self.faces: tuple[str, ...] = ()
 
     def touch(self, c0: np.ndarray, a: np.ndarray, r: float, t_max: float,
               z: float) -> list[Touch]:
@@ -686,7 +707,8 @@ class MeshPart(Feature):
                       face="surface")]
 
     def spots(self, face, n, rng, *, r, band, order, margin):
-        raise NotImplementedError  # operator targets on meshes must list their points
+        # The run-file reader makes mesh targets list their points, so this is a guard.
+        raise MachineError(f"manual hits on the mesh {self.name!r} need explicit points.")
 
 
 FEATURE_TYPES = ("block", "plane", "bore", "boss", "sphere", "mesh")
@@ -702,7 +724,9 @@ class ReadContext:
 
     probe_radius: float
     base_dir: Path
-    mesh_cache: dict = field(default_factory=dict)
+
+
+_MESH_CACHE: dict[tuple, np.ndarray] = {}
 
 
 def read_feature(t: Table, ctx: ReadContext) -> Feature:
@@ -857,10 +881,15 @@ def _read_mesh(t: Table, name: str, ctx: ReadContext) -> MeshPart:
     for key in ("lobes", "defects"):
         if t.has(key):
             raise t.fail(key, "is not available for mesh features (only 'roughness').")
-    tri = ctx.mesh_cache.get(str(path))
+    stat = path.stat() if path.is_file() else None
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size) if stat else None
+    tri = _MESH_CACHE.get(key) if key else None
     if tri is None:
         tri = _load_mesh(t, path)
-        ctx.mesh_cache[str(path)] = tri
+        if key:
+            if len(_MESH_CACHE) >= 8:  # Monte Carlo rebuilds set-ups: keep a few meshes
+                _MESH_CACHE.pop(next(iter(_MESH_CACHE)))
+            _MESH_CACHE[key] = tri
     tri = scale * tri
     tri = tri @ _rot_z(rotation).T + origin
     return MeshPart(name, triangles=tri, roughness=rough, source=str(path))

@@ -230,8 +230,7 @@ def setup_from_dict(data: dict, *, seed: int | np.random.SeedSequence | None = N
     description = top.string("description", default="")
 
     probe_t = top.table("probe")
-    if probe_t.has("seed"):
-        probe_t.raw("seed")
+    probe_t.raw("seed", None)  # read with the top-level seed above
     probe = read_probe(probe_t, units_scale=scale)
     probe_t.close()
 
@@ -325,9 +324,18 @@ def _read_placement(t: Table | None) -> tuple[np.ndarray, np.ndarray]:
 def _read_answers(t: Table | None) -> dict[str, float]:
     if t is None:
         return {}
-    out = {}
-    for key, _ in t.items():
-        out[key] = t._number(t.raw(key), t.where(key), "a number")
+    out: dict[str, float] = {}
+
+    def walk(table: dict, prefix: str) -> None:
+        for key, value in table.items():
+            name = f"{prefix}{key}"
+            if isinstance(value, dict) and "value" not in value:
+                # an unquoted dotted key, WID.SC2 = 3.5, parses as nested tables
+                walk(value, f"{name}.")
+            else:
+                out[name] = t._number(value, t.where(name), "a number")
+
+    walk(dict(t.items()), "")
     return out
 
 

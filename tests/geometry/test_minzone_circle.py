@@ -76,7 +76,9 @@ def test_order_on_nist_sets(name, pts):
     ls = gmpc.fit_circle(pts)
     mz = gmpc.fit_circle(pts, method="minimum_zone")
     mcc = gmpc.fit_circle(pts, method="minimum_circumscribed")
-    assert mz.form_error <= ls.form_error  # a theorem: MZ minimises R - r over centres
+    # A theorem (MZ minimises R - r over centres), up to rounding: with 3 points both
+    # form errors are rounding noise of a few 1e-15.
+    assert mz.form_error <= ls.form_error + 1e-13 * ls.radius
     if math.degrees(ls.arc_coverage) > 270 or pts.shape[0] == 3:
         assert ls.radius <= mcc.radius * (1 + 1e-15)  # equal for 3 points
     else:
