@@ -132,8 +132,8 @@ def _kasa_start(q: np.ndarray) -> np.ndarray:
 
 def _circle_result(plane: _Plane, c: np.ndarray, contacts, *, method: str, kind: str,
                    algorithm: str, iterations: int, certified: bool, notes,
-                   condition: float = 1.0) -> CircleFit:
-    r = _dist(plane.q, c) * plane.scale
+                   condition: float = 1.0, dist: np.ndarray | None = None) -> CircleFit:
+    r = (_dist(plane.q, c) if dist is None else dist) * plane.scale
     r_in, r_out = float(r.min()), float(r.max())
     radius = {"mz": 0.5 * (r_in + r_out), "mic": r_in, "mcc": r_out}[kind]
     dev = r - radius
@@ -208,9 +208,9 @@ def _mz_subset(q: np.ndarray, c: np.ndarray, ref: Reference | None, tol: float,
     raise ConvergenceError("the minimum-zone circle exchange did not settle.")
 
 
-def _mz_certificate(q: np.ndarray, c: np.ndarray, ref: Reference, tol: float):
-    """(certified, contacts as (index, role), condition) at centre c."""
-    r = _dist(q, c)
+def _mz_certificate(q: np.ndarray, c: np.ndarray, r: np.ndarray, ref: Reference,
+                    tol: float):
+    """(certified, contacts as (index, role), condition) at centre c, distances r."""
     r_in, r_out = float(r.min()), float(r.max())
     up = ref.index[ref.sign > 0]
     lo = ref.index[ref.sign < 0]
@@ -252,6 +252,7 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
         c, ref, case = voronoi_minimum_zone(q)
         name = f"nearest and farthest Voronoi diagrams (thesis §2.7.1, case {case})"
         iters = 0
+        r = _dist(q, c)
     else:
         c = _kasa_start(q)
         r = _dist(q, c)
@@ -281,9 +282,8 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
         name = ("exchange (dual simplex on the linearised zone, exact 2+2 centre)"
                 if algorithm == "exchange" else
                 "seed Chebyshev LP (HiGHS) on the linearised zone, exact 2+2 centre")
-    certified, roles, cond = _mz_certificate(q, c, ref, tol)
+    certified, roles, cond = _mz_certificate(q, c, r, ref, tol)
     notes = []
-    r = _dist(q, c)
     if float(r.max() - r.min()) <= 4 * tol:
         notes.append("the points are cocircular to rounding: the zone has zero width")
     elif not certified:
@@ -291,7 +291,7 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
                      "is not certified minimal")
     return _circle_result(plane, c, roles, method="minimum_zone", kind="mz",
                           algorithm=name, iterations=iters, certified=certified,
-                          notes=notes, condition=cond)
+                          notes=notes, condition=cond, dist=r)
 
 
 # --- minimum circumscribed ------------------------------------------------------------
@@ -341,7 +341,7 @@ def _min_ball(q: np.ndarray, tol: float):
     if d == 2:
         ang = np.linspace(0, 2 * math.pi, 16, endpoint=False)
         dirs = np.column_stack([np.cos(ang), np.sin(ang)])
-    working = np.unique(np.argmax(q @ dirs.T, axis=0))
+    working = np.unique(np.argmax(q @ np.ascontiguousarray(dirs.T), axis=0))
     passes = 0
     for passes in range(1, 200):
         c, r, support = _welzl(q[working], tol)

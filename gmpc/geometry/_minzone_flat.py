@@ -108,8 +108,8 @@ def _reference_by_lp(g: np.ndarray, f: np.ndarray, working: np.ndarray) -> Refer
 def _solve_in_frame(q: np.ndarray, normal: np.ndarray, ref: Reference | None,
                     tol: float, algorithm: str):
     basis = _frame(normal)
-    local = q @ basis.T
-    x, z = local[:, :-1], local[:, -1]
+    local = q @ np.ascontiguousarray(basis.T)
+    x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
     g = np.column_stack([np.ones(q.shape[0]), x])
     if algorithm == "lp":
         theta, _, active, signs, _ = solve_seed_lp(g, z)
@@ -171,8 +171,8 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
             notes=()):
     n, d = points.shape
     basis = _frame(normal)
-    local = q @ basis.T
-    x, z = local[:, :-1], local[:, -1]
+    local = q @ np.ascontiguousarray(basis.T)
+    x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
     upper, lower = float(z.max()), float(z.min())
     width = upper - lower
     mid = 0.5 * (upper + lower)
@@ -256,12 +256,12 @@ def _projected_width(x: np.ndarray, z: np.ndarray, ref_index: np.ndarray, d: int
     """A lower bound on the width of the points' projection onto the zone's plane."""
     if d == 2:
         return float(x[:, 0].max() - x[:, 0].min())
-    # The width of any subset is a lower bound: use the extremes in 16 directions.
-    ang = np.linspace(0.0, math.pi, 8, endpoint=False)
-    dirs = np.column_stack([np.cos(ang), np.sin(ang)])
-    proj = x @ dirs.T
-    sub = np.unique(np.concatenate([np.argmax(proj, axis=0), np.argmin(proj, axis=0),
-                                    ref_index]))
+    # The width of any subset is a lower bound: use the extremes in 8 directions.
+    picks = [ref_index]
+    for ang in np.arange(4) * (math.pi / 4):
+        proj = math.cos(ang) * x[:, 0] + math.sin(ang) * x[:, 1]
+        picks.append(np.array([np.argmax(proj), np.argmin(proj)]))
+    sub = np.unique(np.concatenate(picks))
     return min_width_2d(x[sub])
 
 
