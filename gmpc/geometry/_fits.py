@@ -32,7 +32,10 @@ def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> L
     points : (n, 2) or (n, 3) array_like
         The measured points, n >= 2.
     method : str
-        ``"least_squares"`` (Gaussian, orthogonal distances).
+        ``"least_squares"`` (Gaussian, orthogonal distances) or ``"minimum_zone"``
+        (2-D only: the narrowest pair of parallel lines; option ``algorithm=``
+        ``"exchange"`` (default), ``"rotating_calipers"``, ``"hull"`` or ``"lp"``; see
+        docs/form-evaluation.md).
     **options
         Method-specific keyword options.
 
@@ -62,8 +65,9 @@ def fit_plane(points: Any, *, method: str = "least_squares", **options: Any) -> 
     points : (n, 3) array_like
         The measured points, n >= 3, not all on one line.
     method : str
-        ``"least_squares"`` (orthogonal) or ``"vertical_least_squares"`` (the
-        thesis's z = a x + b y + c, §3.6.1).
+        ``"least_squares"`` (orthogonal), ``"vertical_least_squares"`` (the
+        thesis's z = a x + b y + c, §3.6.1) or ``"minimum_zone"`` (the narrowest pair
+        of parallel planes; ``algorithm="exchange"`` (default) or ``"lp"``).
 
     Returns
     -------
@@ -87,7 +91,10 @@ def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) ->
         ``"least_squares"`` (orthogonal, Gauss-Newton to the float64 limit) or
         ``"limacon"`` (the thesis's formula a = 2 sum(x)/n, b = 2 sum(y)/n,
         R = sum(r)/n for equally spaced radii about the origin; option
-        ``radii=`` gives the polar ordinates read from a chart).
+        ``radii=`` gives the polar ordinates read from a chart),
+        ``"minimum_zone"`` (concentric circles of least R - r; ``algorithm=``
+        ``"exchange"`` (default), ``"voronoi"`` or ``"lp"``), ``"maximum_inscribed"``
+        or ``"minimum_circumscribed"``.
 
     Returns
     -------
@@ -113,7 +120,8 @@ def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) ->
     points : (n, 3) array_like
         The measured points.
     method : str
-        ``"least_squares"``.
+        ``"least_squares"`` or ``"minimum_circumscribed"`` (the smallest sphere that
+        contains every point).
     """
     return dispatch("sphere", points, method, options)
 

@@ -105,12 +105,14 @@ def _reference_by_lp(g: np.ndarray, f: np.ndarray, working: np.ndarray) -> Refer
     return Reference(idx, signs)
 
 
-def _solve_in_frame(q: np.ndarray, normal: np.ndarray, ref: Reference | None,
-                    tol: float, algorithm: str):
+def _to_frame(q: np.ndarray, normal: np.ndarray):
     basis = _frame(normal)
-    local = q @ np.ascontiguousarray(basis.T)
+    return basis, q @ np.ascontiguousarray(basis.T)
+
+
+def _solve_in_frame(local: np.ndarray, ref: Reference | None, tol: float, algorithm: str):
     x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
-    g = np.column_stack([np.ones(q.shape[0]), x])
+    g = np.column_stack([np.ones(local.shape[0]), x])
     if algorithm == "lp":
         theta, _, active, signs, _ = solve_seed_lp(g, z)
         ref = Reference(active, signs)
@@ -118,14 +120,24 @@ def _solve_in_frame(q: np.ndarray, normal: np.ndarray, ref: Reference | None,
             raise DegenerateGeometryError(
                 "the points do not determine a minimum zone (too few in general position)."
             )
-        return theta, ref, 1, 1, basis
+        return theta, ref, 1
     working = extreme_indices(z, _WORKING)
     if ref is None or not is_dual_feasible(g[ref.index], ref.sign):
         ref = _initial_reference(x[working])
         ref = (Reference(working[ref.index], ref.sign) if ref is not None
                else _reference_by_lp(g, z, working))
-    theta, _, ref, iters, passes = solve_on_working_set(g, z, working, ref, tol=tol)
-    return theta, ref, iters, passes, basis
+    theta, _, ref, iters, _ = solve_on_working_set(g, z, working, ref, tol=tol)
+    return theta, ref, iters
+
+
+def _is_fixed_point(local: np.ndarray, ref: Reference, tol: float) -> bool:
+    """Whether `ref` is already optimal for the vertical problem in this frame."""
+    z = local[:, -1]
+    upper, lower = float(z.max()), float(z.min())
+    zr = local[ref.index, -1]
+    on = np.where(ref.sign > 0, np.abs(zr - upper), np.abs(zr - lower)) <= 4 * tol
+    g = np.column_stack([np.ones(ref.index.size), local[ref.index, :-1]])
+    return bool(on.all()) and is_dual_feasible(g, ref.sign)
 
 
 def _zone(points: np.ndarray, algorithm: str, feature: str):
@@ -153,25 +165,28 @@ def _zone(points: np.ndarray, algorithm: str, feature: str):
     ref = None
     seen: set[tuple] = set()
     total = 0
+    basis, local = _to_frame(q, normal)
     for _ in range(100):
-        theta, ref, iters, _, basis = _solve_in_frame(q, normal, ref, tol, algorithm)
+        theta, ref, iters = _solve_in_frame(local, ref, tol, algorithm)
         total += iters
         key = tuple(sorted(zip(ref.index.tolist(), ref.sign.tolist(), strict=True)))
-        # The zone planes are z = theta0 + theta1 x (+ theta2 y) in this frame.
-        local_normal = np.concatenate([-theta[1:], [1.0]])
-        new_normal = basis.T @ (local_normal / np.linalg.norm(local_normal))
         if key in seen:
             break
         seen.add(key)
-        normal = new_normal
-    return _finish(points, centroid, scale, q, normal, ref, tol, total, algorithm)
+        # The zone planes are z = theta0 + theta1 x (+ theta2 y) in this frame.
+        local_normal = np.concatenate([-theta[1:], [1.0]])
+        normal = basis.T @ (local_normal / np.linalg.norm(local_normal))
+        basis, local = _to_frame(q, normal)
+        if _is_fixed_point(local, ref, tol):
+            break
+    return _finish(points, centroid, scale, q, normal, ref, tol, total, algorithm,
+                   frame=(basis, local))
 
 
 def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
-            notes=()):
+            notes=(), frame=None):
     n, d = points.shape
-    basis = _frame(normal)
-    local = q @ np.ascontiguousarray(basis.T)
+    basis, local = _to_frame(q, normal) if frame is None else frame
     x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
     upper, lower = float(z.max()), float(z.min())
     width = upper - lower
