@@ -172,6 +172,13 @@ def _hull_2d(pts: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
+def _hull_edges(pts: np.ndarray):
+    """Hull vertices (counter-clockwise), their outgoing edge vectors and lengths."""
+    hull = _hull_2d(pts)
+    edge = np.roll(hull, -1, axis=0) - hull
+    return hull, edge, np.hypot(edge[:, 0], edge[:, 1])
+
+
 def sharpness(lower: np.ndarray, upper: np.ndarray) -> float:
     """Inradius about the origin of conv(lower) - conv(upper); 0 if the origin is not inside.
 
@@ -185,12 +192,9 @@ def sharpness(lower: np.ndarray, upper: np.ndarray) -> float:
     if diff.shape[1] == 1:
         lo, hi = float(diff.min()), float(diff.max())
         return max(0.0, min(-lo, hi))
-    hull = _hull_2d(diff)
+    hull, edge, length = _hull_edges(diff)
     if hull.shape[0] < 3:
         return 0.0
-    nxt = np.roll(hull, -1, axis=0)
-    edge = nxt - hull
-    length = np.hypot(edge[:, 0], edge[:, 1])
     # Signed distance of the origin to each edge, positive inside (counter-clockwise).
     dist = (edge[:, 0] * (-hull[:, 1]) - edge[:, 1] * (-hull[:, 0])) / length
     return max(0.0, float(dist.min()))
@@ -210,12 +214,9 @@ def origin_in_hull(u: np.ndarray, *, tol: float) -> bool:
 
 def min_width_2d(pts: np.ndarray) -> float:
     """Minimum width of a small 2-D point set (over the edges of its hull)."""
-    hull = _hull_2d(pts)
+    hull, edge, length = _hull_edges(pts)
     if hull.shape[0] < 3:
         return 0.0
-    nxt = np.roll(hull, -1, axis=0)
-    edge = nxt - hull
-    length = np.hypot(edge[:, 0], edge[:, 1])
     rel = hull[None, :, :] - hull[:, None, :]
     dist = np.abs(edge[:, None, 0] * rel[:, :, 1] - edge[:, None, 1] * rel[:, :, 0])
     return float((dist.max(axis=1) / length).min())

@@ -140,20 +140,15 @@ def _is_fixed_point(local: np.ndarray, ref: Reference, tol: float) -> bool:
     return bool(on.all()) and is_dual_feasible(g, ref.sign)
 
 
-def _zone(points: np.ndarray, algorithm: str, feature: str):
+def _zone(points: np.ndarray, algorithm: str):
     """Minimum zone of 2-D (lines) or 3-D (planes) points in scaled coordinates."""
     n, d = points.shape
     centroid, scale, q = centre_and_scale(points)
     s, vt = principal_axes(q)
-    if s[d - 2] <= _FLAT * s[0]:
-        what = "line" if d == 2 else "plane"
-        if d == 2:
-            raise DegenerateGeometryError(
-                "points are all identical or collinear on one point; a line needs at "
-                "least 2 distinct points."
-            )
+    # (The registry has already rejected sets of identical points.)
+    if d == 3 and s[1] <= _FLAT * s[0]:
         raise DegenerateGeometryError(
-            f"points are collinear; a {what} needs points that are not all on one line."
+            "points are collinear; a plane needs points that are not all on one line."
         )
     tol = rounding_tol(float(np.abs(q).max()))
     normal = vt[d - 1]
@@ -285,9 +280,6 @@ def _caliper_zone(points: np.ndarray, algorithm: str):
 
     centroid, scale, q = centre_and_scale(points)
     s, vt = principal_axes(q)
-    if s[0] == 0:
-        raise DegenerateGeometryError(
-            "points are all identical; a line needs at least 2 distinct points.")
     tol = rounding_tol(float(np.abs(q).max()))
     if s[1] <= _FLAT * s[0]:
         return _finish(points, centroid, scale, q, vt[1], None, tol, 0, algorithm,
@@ -343,7 +335,7 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
     algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
     if algorithm in ("hull", "rotating_calipers"):
         return _caliper_zone(points, algorithm)
-    fit = _zone(points, algorithm, "line")
+    fit = _zone(points, algorithm)
     if any("prove it global" in note for note in fit.notes):
         # The exhaustive hull search settles what the bound could not.
         return _caliper_zone(points, "rotating_calipers")
@@ -353,4 +345,4 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
 def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
-    return _zone(points, algorithm, "plane")
+    return _zone(points, algorithm)
