@@ -112,10 +112,12 @@ def chebyshev_exchange(g: np.ndarray, f: np.ndarray, ref: Reference, *, tol: flo
     )
 
 
-def solve_on_working_set(g: np.ndarray, f: np.ndarray, working: np.ndarray,
-                         ref: Reference, *, tol: float, batch: int = 64):
+def solve_on_working_set(rows, resid, working: np.ndarray, ref: Reference, *,
+                         tol: float, batch: int = 64):
     """Exchange on a working subset, then add violators from all points until none.
 
+    ``rows(idx)`` returns ``(g[idx], f[idx])`` and ``resid(theta)`` returns
+    ``f - g theta`` for all points, so the full (n, p) matrix is never built.
     `ref.index` must be a subset of `working` (global indices). Returns
     ``(theta, h, ref, iterations, passes)``; the answer is optimal for all points.
     """
@@ -123,11 +125,12 @@ def solve_on_working_set(g: np.ndarray, f: np.ndarray, working: np.ndarray,
     total = 0
     for passes in range(1, 200):
         pos = np.searchsorted(working, ref.index)
-        theta, h, sub_ref, it = chebyshev_exchange(
-            g[working], f[working], Reference(pos, ref.sign), tol=tol)
+        gw, fw = rows(working)
+        theta, h, sub_ref, it = chebyshev_exchange(gw, fw, Reference(pos, ref.sign),
+                                                   tol=tol)
         total += it
         ref = Reference(working[sub_ref.index], sub_ref.sign)
-        d = np.abs(f - g @ theta) - h
+        d = np.abs(resid(theta)) - h
         bad = np.flatnonzero(d > tol)
         if bad.size == 0:
             return theta, h, ref, total, passes

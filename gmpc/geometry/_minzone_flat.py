@@ -95,14 +95,14 @@ def _initial_reference(x: np.ndarray) -> Reference | None:
     return None
 
 
-def _reference_by_lp(g: np.ndarray, f: np.ndarray, working: np.ndarray) -> Reference:
-    theta, h, active, signs, _ = solve_seed_lp(g[working], f[working])
-    idx = working[active]
-    if idx.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[idx], signs):
+def _reference_by_lp(gw: np.ndarray, fw: np.ndarray, working: np.ndarray) -> Reference:
+    """A reference from the LP on the working set (rows gw, fw of `working`)."""
+    _, _, active, signs, _ = solve_seed_lp(gw, fw)
+    if active.shape[0] != gw.shape[1] + 1 or not is_dual_feasible(gw[active], signs):
         raise DegenerateGeometryError(
             "the points do not determine a minimum zone (too few in general position)."
         )
-    return Reference(idx, signs)
+    return Reference(working[active], signs)
 
 
 def _to_frame(q: np.ndarray, normal: np.ndarray):
@@ -111,22 +111,34 @@ def _to_frame(q: np.ndarray, normal: np.ndarray):
 
 
 def _solve_in_frame(local: np.ndarray, ref: Reference | None, tol: float, algorithm: str):
-    x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
-    g = np.column_stack([np.ones(local.shape[0]), x])
+    n = local.shape[0]
+    z = local[:, -1]
+
+    def rows(idx):
+        return np.column_stack([np.ones(idx.size), local[idx, :-1]]), local[idx, -1]
+
     if algorithm == "lp":
-        theta, _, active, signs, _ = solve_seed_lp(g, z)
+        g, f = rows(np.arange(n))
+        theta, _, active, signs, _ = solve_seed_lp(g, f)
         ref = Reference(active, signs)
         if active.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[active], signs):
             raise DegenerateGeometryError(
                 "the points do not determine a minimum zone (too few in general position)."
             )
         return theta, ref, 1
+
+    def resid(theta):
+        return local @ np.append(-theta[1:], 1.0) - theta[0]
+
     working = extreme_indices(z, _WORKING)
-    if ref is None or not is_dual_feasible(g[ref.index], ref.sign):
-        ref = _initial_reference(x[working])
-        ref = (Reference(working[ref.index], ref.sign) if ref is not None
-               else _reference_by_lp(g, z, working))
-    theta, _, ref, iters, _ = solve_on_working_set(g, z, working, ref, tol=tol)
+    if ref is None or not is_dual_feasible(rows(ref.index)[0], ref.sign):
+        ref = _initial_reference(local[working, :-1])
+        if ref is not None:
+            ref = Reference(working[ref.index], ref.sign)
+        else:
+            gw, fw = rows(working)
+            ref = _reference_by_lp(gw, fw, working)
+    theta, _, ref, iters, _ = solve_on_working_set(rows, resid, working, ref, tol=tol)
     return theta, ref, iters
 
 
@@ -266,12 +278,10 @@ def _projected_width(x: np.ndarray, z: np.ndarray, ref_index: np.ndarray, d: int
     """A lower bound on the width of the points' projection onto the zone's plane."""
     if d == 2:
         return float(x[:, 0].max() - x[:, 0].min())
-    # The width of any subset is a lower bound: use the extremes in 8 directions.
-    picks = [ref_index]
-    for ang in np.arange(4) * (math.pi / 4):
-        proj = math.cos(ang) * x[:, 0] + math.sin(ang) * x[:, 1]
-        picks.append(np.array([np.argmax(proj), np.argmin(proj)]))
-    sub = np.unique(np.concatenate(picks))
+    # The width of any subset is a lower bound: the contacts and the extremes in x, y.
+    xs, ys = x[:, 0], x[:, 1]
+    sub = np.unique(np.concatenate([ref_index, [np.argmax(xs), np.argmin(xs),
+                                                np.argmax(ys), np.argmin(ys)]]))
     return min_width_2d(x[sub])
 
 

@@ -123,13 +123,11 @@ def brute_mcc(p: np.ndarray) -> float:
 
 
 def brute_mic(p: np.ndarray) -> float:
-    from matplotlib.path import Path
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import Delaunay
 
-    hull = Path(p[ConvexHull(p).vertices])
     triples = np.array(list(itertools.combinations(range(p.shape[0]), 3)))
     c = _circumcentres(p, triples)
-    inside = hull.contains_points(c)
+    inside = Delaunay(p).find_simplex(c) >= 0  # in the convex hull
     r = _radii(p, c[inside])
     return float(r.min(axis=1).max())
 
