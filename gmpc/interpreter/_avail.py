@@ -19,6 +19,7 @@ numbers are never signed, so ``-PROBE.SC1`` and ``-2`` are unary minus; the dot 
 
 from __future__ import annotations
 
+import math
 import re
 
 from ._source import Diagnostic, SourceFile, Span
@@ -147,7 +148,11 @@ def _operand(toks: list[tuple], i: int, minus: tuple | None) -> tuple[Arg, int]:
     tok = toks[i]
     kind = tok[_KIND]
     if kind == "NUMBER":
-        node: Arg = Num(float(tok[_VALUE]), _span(tok))
+        value = float(tok[_VALUE])
+        if value == math.inf:
+            raise _ParseError("E0002", f"the number {tok[_VALUE]} is too large",
+                              tok[_LINE], tok[_COL], tok[_END])
+        node: Arg = Num(value, _span(tok))
         i += 1
     elif kind == "WORD":
         node, i = _ref(toks, i)
