@@ -49,7 +49,7 @@ def _seeds():
     ]
 
 
-@pytest.mark.parametrize("name, machine, answers", _seeds(), ids=lambda v: str(v)[:12])
+@pytest.mark.parametrize("name, machine, answers", _seeds(), ids=["appendix_a", "appendix_b"])
 def test_mutants_never_escape_as_unexpected_exceptions(name, machine, answers):
     text = (ROOT / "programs" / name).read_text()
     rng = np.random.default_rng(20261214)
