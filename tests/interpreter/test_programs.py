@@ -56,8 +56,9 @@ def test_program_meets_its_expectations(path):
     assert check(text, path=str(path)) == ()
     setup = load_setup(path.with_suffix(".toml"))
     res = run_program(load_program(path), setup.machine, answers=setup.answers)
-    assert res.complete and res.notes == () or all("not in the table" in n
-                                                   for n in res.notes)
+    assert res.complete
+    # The only note a clean run may carry says which values the table leaves out.
+    assert all("not in the table" in n for n in res.notes), res.notes
     for exp in expected:
         if exp[0] == "count":
             _, name, n = exp
