@@ -1,0 +1,31 @@
+"""GMP/C end to end: from a design file to an inspection plan, a program and a lot decision.
+
+- :func:`read_design`: the design file (the simulated-CMM run file extended with
+  tolerances, criteria, the process model, the reliability required and the lot plan);
+- :func:`plan_inspection`: points, detection, uncertainty and time per feature, and
+  how many parts of a lot to inspect (:class:`InspectionPlan`);
+- :func:`attributes_plan`, :func:`variables_plan`: sampling plans from their OC;
+- :func:`inspect_lot`, :func:`simulate_lots`: lots made, inspected and decided on the
+  simulated CMM, side by side with the plan's predictions;
+- :func:`level_flatness_uncertainty`: the uncertainty of minimum-zone and
+  least-squares flatness from electronic-level readings (seed 001, Table 5).
+
+See ``docs/design-file.md`` and ``docs/tutorial-gmpc.md``.
+"""
+
+from ._design import Design, read_design
+from ._plan import CharacteristicPlan, FeaturePlan, InspectionPlan, plan_inspection
+from ._sampling import SamplingPlan, attributes_plan, oc_probability, variables_plan
+
+__all__ = [
+    "read_design",
+    "Design",
+    "plan_inspection",
+    "InspectionPlan",
+    "FeaturePlan",
+    "CharacteristicPlan",
+    "attributes_plan",
+    "variables_plan",
+    "oc_probability",
+    "SamplingPlan",
+]
