@@ -24,6 +24,8 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "simulate-admsys": ("gmpc.cli._separate", "simulate_admsys"),
     "run": ("gmpc.cli._run", "run"),
     "check": ("gmpc.cli._run", "check"),
+    "plan-inspection": ("gmpc.cli._inspect", "plan_inspection"),
+    "inspect": ("gmpc.cli._inspect", "inspect"),
 }
 
 

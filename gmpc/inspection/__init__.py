@@ -13,14 +13,30 @@
 See ``docs/design-file.md`` and ``docs/tutorial-gmpc.md``.
 """
 
-from ._design import Design, read_design
-from ._plan import CharacteristicPlan, FeaturePlan, InspectionPlan, plan_inspection
+from ._design import Design, design_from_dict, read_design
+from ._lot import LotInspection, LotSimulation, PartRecord, inspect_lot, simulate_lots
+from ._plan import (
+    CharacteristicPlan,
+    FeaturePlan,
+    InspectionPlan,
+    plan_inspection,
+    sidecar_data,
+    write_program,
+)
 from ._sampling import SamplingPlan, attributes_plan, oc_probability, variables_plan
 
 __all__ = [
     "read_design",
+    "design_from_dict",
     "Design",
     "plan_inspection",
+    "write_program",
+    "sidecar_data",
+    "inspect_lot",
+    "simulate_lots",
+    "LotInspection",
+    "LotSimulation",
+    "PartRecord",
     "InspectionPlan",
     "FeaturePlan",
     "CharacteristicPlan",

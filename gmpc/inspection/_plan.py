@@ -638,3 +638,43 @@ def _predictions(design: Design, features, rates: dict, lot: SamplingPlan, study
         out["p_beyond_limit"] = beyond
         out["p_lot_accept"] = float(lot.probability(beyond))
     return out
+
+
+def sidecar_data(plan: InspectionPlan) -> dict:
+    """The run file on which the generated program runs: the plan's representative part.
+
+    It is the design's part with the process's mean sizes and lobe amplitudes (phases
+    drawn from the design's seed) and no defect, the part of the plan's cycle time, with
+    the operator's alignment hits added.
+    """
+    design = plan.design_obj
+    rep = draw_part(design, np.random.default_rng([design.seed, 3]), defect=False, mean=True)
+    data = dict(rep.data)
+    data["seed"] = design.seed
+    return data
+
+
+def write_program(plan: InspectionPlan, path) -> tuple[str, str]:
+    """Write the plan's program to `path` and its sidecar run file beside it.
+
+    Returns
+    -------
+    (str, str)
+        The program's path and the sidecar's (same name, ``.toml``).
+    """
+    from pathlib import Path
+
+    from ._toml import dumps_toml
+
+    p = Path(path)
+    if p.suffix.lower() == ".toml":
+        raise InvalidInputError(f"path ({str(path)!r}) must not end in .toml: the sidecar "
+                                "takes that name beside the program.")
+    side = p.with_suffix(".toml")
+    header = (f"Sidecar of {p.name}, written by gmpc plan-inspection from {plan.design}.\n"
+              "The design's part as the process makes it on average (mean sizes and lobe\n"
+              "amplitudes, phases from the design's seed), with no defect; format:\n"
+              "docs/simulator.md.")
+    p.write_text(plan.program, encoding="utf-8")
+    side.write_text(dumps_toml(sidecar_data(plan), header=header), encoding="utf-8")
+    return str(p), str(side)
