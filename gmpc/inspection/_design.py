@@ -336,11 +336,14 @@ def design_from_dict(data: dict, *, path: str | Path | None = None) -> Design:
         if n in names[:i]:
             raise inspect_tables[i].fail("name", f"repeats the feature name {n!r}.")
     used: dict[str, str] = {}
+    single: dict[str, str] = {}
     for f, t in zip(inspect, inspect_tables, strict=True):
         for s in f.surfaces:
-            if s in used and f.kind != "rectangle":
-                raise t.fail("surface", f"is already inspected by {used[s]!r}; inspect a "
-                             "surface once.")
+            if f.kind != "rectangle":
+                if s in single:
+                    raise t.fail("surface", f"is already inspected by {single[s]!r}; "
+                                 "inspect a surface once (a rectangle's edges may share it).")
+                single[s] = f.name
             used.setdefault(s, f.name)
     _check_inspected_surfaces(inspect, features, where)
 
@@ -640,7 +643,7 @@ def _read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str])
         if f.kind == "rectangle":
             raise dt.fail("inspect", "a rectangle has no form tolerance for a localized "
                           "defect to spoil; put the defect on a circle, line or plane.")
-        if any(d.inspect == fname for d in defects):
+        if any(d[0] == fname for d in defects):
             raise dt.fail("inspect", f"repeats the feature {fname!r}; give each feature's "
                           "smallest defect once.")
         depth = dt.real("depth", positive=True)

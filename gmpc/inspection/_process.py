@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import DegenerateGeometryError
 from ..geometry import evaluate_rectangle, fit_circle, fit_line, fit_plane
 from ._design import Design, InspectFeature
 
@@ -312,8 +313,14 @@ def evaluate_feature(f: InspectFeature, points) -> dict[str, float]:
         pts = np.asarray(points, dtype=float)[:, :2]
         out["straightness"] = float(fit_line(pts, method=f.criterion).form_error)
     elif f.kind == "plane":
-        out["flatness"] = float(fit_plane(np.asarray(points, dtype=float),
-                                          method=f.criterion).form_error)
+        pts = np.asarray(points, dtype=float)
+        try:
+            fit = fit_plane(pts, method=f.criterion)
+        except DegenerateGeometryError:
+            # A face whose form varies along one direction only (lobes, no defect) has a
+            # family of minimum zones; the LP finds the common width.
+            fit = fit_plane(pts, method=f.criterion, algorithm="lp")
+        out["flatness"] = float(fit.form_error)
     else:
         edges = {k: np.asarray(v, dtype=float)[:, :2] for k, v in points.items()}
         lines = {k: fit_line(v, method=f.criterion) for k, v in edges.items()}
