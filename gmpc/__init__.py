@@ -8,6 +8,7 @@ The top level holds the names most users need. Subpackages own one concern each:
 - :mod:`gmpc.stats`: intervals, tolerance factors, capability, acceptance decisions;
 - :mod:`gmpc.simulator`: the simulated CMM and its virtual parts;
 - :mod:`gmpc.separation`: three-probe straightness error separation (ADMsys);
+- :mod:`gmpc.inspection`: GMP/C end to end, from a design file to a lot decision;
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -98,6 +99,10 @@ __all__ = [
     "interpreter",
     "load_program",
     "run_program",
+    "inspection",
+    "read_design",
+    "plan_inspection",
+    "inspect_lot",
 ]
 
 # Planning, statistics and separation load scipy.stats or scipy.sparse (about 0.6 s),
@@ -122,6 +127,10 @@ _LAZY = {
     "interpreter": "gmpc.interpreter",
     "load_program": "gmpc.interpreter",
     "run_program": "gmpc.interpreter",
+    "inspection": "gmpc.inspection",
+    "read_design": "gmpc.inspection",
+    "plan_inspection": "gmpc.inspection",
+    "inspect_lot": "gmpc.inspection",
 }
 
 

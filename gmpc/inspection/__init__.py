@@ -14,6 +14,7 @@ See ``docs/design-file.md`` and ``docs/tutorial-gmpc.md``.
 """
 
 from ._design import Design, design_from_dict, read_design
+from ._indirect import LevelFlatnessUncertainty, level_flatness_uncertainty, level_readings
 from ._lot import LotInspection, LotSimulation, PartRecord, inspect_lot, simulate_lots
 from ._plan import (
     CharacteristicPlan,
@@ -44,4 +45,7 @@ __all__ = [
     "variables_plan",
     "oc_probability",
     "SamplingPlan",
+    "level_flatness_uncertainty",
+    "level_readings",
+    "LevelFlatnessUncertainty",
 ]

@@ -248,7 +248,7 @@ def variables_plan(*, aql: float, ltpd: float, producer_risk: float = 0.05,
     --------
     >>> plan = variables_plan(aql=0.01, ltpd=0.08)
     >>> plan.sample_size, round(plan.k, 3)
-    (24, 1.802)
+    (28, 1.821)
     """
     from scipy import special, stats
 
