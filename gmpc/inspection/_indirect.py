@@ -90,22 +90,22 @@ class LevelFlatnessUncertainty(Result):
 
     @property
     def U_mz_gum(self) -> float:  # noqa: N802 - U is the GUM's symbol
-        """k u_MZ (GUM)."""
+        """K u_MZ (GUM)."""
         return self.coverage_factor * self.u_mz_gum
 
     @property
     def U_ls_gum(self) -> float:  # noqa: N802
-        """k u_LS (GUM)."""
+        """K u_LS (GUM)."""
         return self.coverage_factor * self.u_ls_gum
 
     @property
     def U_mz_mc(self) -> float:  # noqa: N802
-        """k u_MZ (Monte Carlo)."""
+        """K u_MZ (Monte Carlo)."""
         return self.coverage_factor * self.u_mz_mc
 
     @property
     def U_ls_mc(self) -> float:  # noqa: N802
-        """k u_LS (Monte Carlo)."""
+        """K u_LS (Monte Carlo)."""
         return self.coverage_factor * self.u_ls_mc
 
 

@@ -32,6 +32,10 @@ _FACE_CENTRE_NORMAL = {
     "right": (lambda L, W: (L, W / 2), (1.0, 0.0), (0.0, 1.0), lambda L, W: (L, 0.0)),
 }
 _DENSE = 720
+# Samples across a defect, and on both sides of its edges, so that the true zone sees the
+# step: points 2e-7 of the half width apart bound the zone to about 1e-7 of the depth.
+_EDGE = np.concatenate([np.linspace(-0.999, 0.999, 9), [-1 - 1e-7, -1 + 1e-7, 1 - 1e-7,
+                                                         1 + 1e-7]])
 
 
 def edge_frames(length: float, width: float) -> dict:
@@ -242,7 +246,7 @@ def _true_edge(f: InspectFeature, face: str, sd: SurfaceDraw) -> np.ndarray:
     u = np.linspace(0.0, extent, _DENSE + 1)
     if sd.defect is not None:
         uc, _, r = sd.defect
-        u = np.union1d(u, uc + r * np.linspace(-0.999, 0.999, 9))
+        u = np.union1d(u, np.clip(uc + r * _EDGE, 0.0, extent))
     lam = (u - float((p - org) @ t0)) / float(t @ t0)
     foot = p[None, :] + lam[:, None] * t[None, :]
     d = _face_profile(sd, u, extent)
@@ -260,7 +264,7 @@ def true_points(design: Design, f: InspectFeature, surfaces: dict):
         th = np.linspace(0.0, 2 * math.pi, _DENSE, endpoint=False)
         if sd.defect is not None:
             c, h = sd.defect
-            th = np.union1d(th, np.mod(c + h * np.linspace(-0.999, 0.999, 9), 2 * math.pi))
+            th = np.union1d(th, np.mod(c + h * _EDGE, 2 * math.pi))
         r = g["radius"] + sd.size + np.zeros_like(th)
         for k, a, ph in sd.lobes:
             r += a * np.cos(k * th + ph)
@@ -280,8 +284,10 @@ def true_points(design: Design, f: InspectFeature, surfaces: dict):
     if sd.defect is not None:
         u, v, r = sd.defect
         ang = np.linspace(0.0, 2 * math.pi, 8, endpoint=False)
-        x = np.concatenate([x, [u], u + 0.9 * r * np.cos(ang)])
-        y = np.concatenate([y, [v], v + 0.9 * r * np.sin(ang)])
+        ring = np.concatenate([np.full(8, 0.9), np.full(8, 1.01)]) * r
+        ang = np.tile(ang, 2)
+        x = np.concatenate([x, [u], u + ring * np.cos(ang)])
+        y = np.concatenate([y, [v], v + ring * np.sin(ang)])
     keep = np.ones(x.shape, dtype=bool)
     for hx, hy, hr in g.get("holes", ()):
         keep &= np.hypot(x - hx, y - hy) > hr
