@@ -259,6 +259,15 @@ def inspect_lot(plan: InspectionPlan, *, lot_size: int | None = None,
     parts = [runner.part(i, s, i in chosen) for i, s in enumerate(parts_seq.spawn(N))]
     sample = [p for p in parts if p.inspected]
     decision, rule = runner.lot_decision(sample)
+    pred = plan.predictions
+    p_accept = pred["p_lot_accept"]
+    if m < n:
+        rule += f" (the plan's sample of {n} exceeds the lot: every part inspected)"
+        if plan.lot.method == "attributes":
+            from scipy import stats
+
+            p_accept = float(stats.binom.cdf(plan.lot.acceptance_number, m,
+                                             min(max(pred["p_reject"], 0.0), 1.0)))
     counts = {k: sum(p.outcome == k for p in sample) for k in _OUTCOMES}
     counts["not_proven"] = sum(str(p.verdict) == "not proven" for p in sample)
     counts["rejected"] = sum(not p.accepted for p in sample)
@@ -268,11 +277,10 @@ def inspect_lot(plan: InspectionPlan, *, lot_size: int | None = None,
     counts["outgoing_nonconforming"] = (
         sum(not p.conforming for p in parts if not p.inspected) + counts["false_accept"]
         if decision == "accept" else 0)
-    pred = plan.predictions
     comparison = {k: _compare(counts[k], len(sample), pred[_PRED_KEY[k]]) for k in _OUTCOMES}
     return LotInspection(lot_size=N, sample_size=m, decision=decision, rule=rule,
-                         counts=counts, comparison=comparison,
-                         predicted_lot_accept=pred["p_lot_accept"], parts=tuple(parts))
+                         counts=counts, comparison=comparison, predicted_lot_accept=p_accept,
+                         parts=tuple(parts))
 
 
 def simulate_lots(plan: InspectionPlan, *, lots: int = 100, seed: int | None = None

@@ -289,6 +289,16 @@ def _plan_points(design: Design, f: InspectFeature, threshold: float | None) -> 
                         f"{threshold:g} of {f.name}'s form tolerance, so a hit on the "
                         "defect would not reject the part.")
         law = {"depth": spec.depth, "noise": noise, "threshold": max(threshold, 0.0)}
+        if noise > 0.0 and _target(design) >= 1.0 and f.points is None:
+            from scipy import special
+
+            q = float(special.ndtr((spec.depth - law["threshold"]) / noise))
+            if q < 1.0:
+                raise _fail(design, _reliability_key(design),
+                            f"cannot be met for {f.name}: through the probe noise a hit on "
+                            f"its smallest defect rejects the part only with probability "
+                            f"{q:.4g}, so detection cannot be certain; ask for a detection "
+                            "probability below 1, or a positive accept_rate.")
     g = f.geometry
     try:
         if f.kind == "circle":

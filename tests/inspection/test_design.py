@@ -66,8 +66,9 @@ def test_an_impossible_reliability_is_refused():
     d["probe"]["noise"] = 0.05  # a hit on the 0.2 deep pocket then misses with P 0.0013
     design = design_from_dict(d, path=QUICK)
     with pytest.raises(ConfigError, match=re.escape(
-            "reliability.detection_probability: cannot be met for BORE: detection cannot be "
-            "certain")):
+            "reliability.detection_probability: cannot be met for BORE: through the probe "
+            "noise a hit on its smallest defect rejects the part only with probability "
+            "0.9987, so detection cannot be certain")):
         plan_inspection(design, runs=2)
 
 
