@@ -255,6 +255,15 @@ def _search(p_of, start: int, target: float, cap: int = 20_000) -> int | None:
     return hi
 
 
+def _planned_n(design: Design, p_of, start_of) -> int:
+    """N for a face or line with margins: planning's N without them, then searched up."""
+    n = _search(p_of, start_of(), _target(design))
+    if n is None:
+        raise InvalidInputError(f"no number of points up to 20000 reaches detection "
+                                f"probability {_target(design):g}")
+    return n
+
+
 def _edge_positions(n: int, extent: float, margin: float) -> np.ndarray:
     return margin + (extent - 2.0 * margin) * (np.arange(n) + 0.5) / n
 
@@ -328,15 +337,9 @@ def _plan_points(design: Design, f: InspectFeature, threshold: float | None) -> 
                     return detection_probability(
                         "line", defect_width=spec.size, length=extent,
                         hits=_edge_positions(k, extent, f.margin), **law)
-                if f.points:
-                    n = f.points
-                else:
-                    start = plan_points("line", defect_width=spec.size, length=extent,
-                                        **law, **_rates(design)).n_points
-                    n = _search(p_of, start, _target(design))
-                    if n is None:
-                        raise InvalidInputError(f"no number of points up to 20000 reaches "
-                                                f"detection probability {_target(design):g}")
+                n = f.points or _planned_n(design, p_of, lambda: plan_points(
+                    "line", defect_width=spec.size, length=extent, **law,
+                    **_rates(design)).n_points)
                 p = p_of(n)
                 rule = (f"smallest N with P(N) >= {_target(design):.6g}: hits at cell centres"
                         f" of [{f.margin:g}, {extent - f.margin:g}] (margin {f.margin:g} from "
@@ -356,15 +359,9 @@ def _plan_points(design: Design, f: InspectFeature, threshold: float | None) -> 
                 def p_of(k: int) -> float:
                     return detection_probability("plane", defect_area=area, face=face,
                                                  hits=_face_hits(f, k, face), **law)
-                if f.points:
-                    n = f.points
-                else:
-                    start = plan_points("plane", defect_area=area, face=face,
-                                        layout=f.layout, **law, **_rates(design)).n_points
-                    n = _search(p_of, start, _target(design))
-                    if n is None:
-                        raise InvalidInputError(f"no number of points up to 20000 reaches "
-                                                f"detection probability {_target(design):g}")
+                n = f.points or _planned_n(design, p_of, lambda: plan_points(
+                    "plane", defect_area=area, face=face, layout=f.layout, **law,
+                    **_rates(design)).n_points)
                 p = p_of(n)
                 rule = (f"smallest N with P(N) >= {_target(design):.6g}: {f.layout} hits kept "
                         f"{f.margin:g} inside the face and its holes, P exact for a disc "
