@@ -164,15 +164,25 @@ def _ideal_measure(noise: float):
     return measure
 
 
-def per_trial(func: Callable[[np.ndarray, Defects, np.random.Generator], Any]):
+def per_trial(func: Callable[[np.ndarray, Defects, np.random.Generator], Any], *,
+              progress: bool | None = None):
     """Adapt a one-part measure ``func(hits, defect, rng) -> deviations`` to batches.
 
     `hits` is one trial's hit positions, `defect` a one-defect :class:`Defects`, and
-    the result one deviation per hit.
+    the result one deviation per hit. One part at a time can be slow (for example
+    through a simulated CMM), so a progress bar counts the trials on stderr:
+    `progress` None shows it only on a terminal for work longer than a few seconds,
+    True forces it and False silences it.
     """
+    from .._progress import Progress
+
     def measure(hits, defects: Defects, rng: np.random.Generator) -> np.ndarray:
-        return np.stack([np.asarray(func(hits[i], defects[i], rng), dtype=np.float64)
-                         for i in range(len(defects))])
+        rows = []
+        with Progress(len(defects), "Monte Carlo trials", enabled=progress) as bar:
+            for i in range(len(defects)):
+                rows.append(np.asarray(func(hits[i], defects[i], rng), dtype=np.float64))
+                bar.update(i + 1)
+        return np.stack(rows)
     return measure
 
 

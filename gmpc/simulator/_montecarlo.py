@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
-import sys
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from .._progress import Progress
 from .._results import Result, result
 from .._validation import check_int, check_open_unit
 from ..errors import InvalidInputError
@@ -158,7 +158,7 @@ def monte_carlo(task: Callable[[Any], Any], *, runs: int = 100,
                                 f"{type(rng).__name__}.")
     base = _as_setup(setup)
     children = root.spawn(runs)
-    bar = _Progress(runs, progress)
+    bar = Progress(runs, "Monte Carlo", enabled=progress)
     t0 = time.perf_counter()
     columns: dict[str, list] = {}
     shapes: dict[str, tuple] = {}
@@ -234,45 +234,3 @@ def _flatten(value: Any, prefix: str = "") -> dict[str, Any]:
             return {}
         return {name: arr} if arr.size else {}
     return {}
-
-
-class _Progress:
-    """A one-line progress bar on stderr (terminals only, unless forced)."""
-
-    def __init__(self, total: int, enabled: bool | None) -> None:
-        self.total = total
-        stream = sys.stderr
-        self.stream = stream
-        if enabled is None:
-            self.allowed = bool(getattr(stream, "isatty", lambda: False)())
-            self.forced = False
-        else:
-            self.allowed = self.forced = bool(enabled)
-        self.shown = False
-        self.t0 = time.perf_counter()
-        self.last = 0.0
-
-    def update(self, done: int) -> None:
-        if not self.allowed:
-            return
-        now = time.perf_counter()
-        spent = now - self.t0
-        if not self.shown:
-            projected = spent / done * self.total
-            if not self.forced and (spent < 0.5 or projected < 3.0):
-                return
-            self.shown = True
-        if now - self.last < 0.1 and done < self.total:
-            return
-        self.last = now
-        width = 30
-        fill = int(width * done / self.total)
-        left = spent / done * (self.total - done)
-        self.stream.write(f"\rMonte Carlo {done:>{len(str(self.total))}}/{self.total} "
-                          f"[{'#' * fill}{'.' * (width - fill)}] {left:5.0f} s left")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.stream.flush()

@@ -1,0 +1,56 @@
+"""Reports: plots, tables (CSV) and QIF 3.0 Results export.
+
+Plots (matplotlib, Agg canvas; each returns a Figure and writes PNG or SVG by suffix):
+
+- :func:`plot_straightness`: profile with least-squares and minimum-zone lines;
+- :func:`plot_roundness`: polar chart with the LS, MZ, MIC and MCC circles;
+- :func:`plot_flatness`: map of the heights across the minimum zone;
+- :func:`plot_separation`: a separated profile with its +-2 sigma band and a reference;
+- :func:`plot_repeated`: repeated values with their mean and its confidence band;
+- :func:`plot_detection`: detection probability against the number of points.
+
+Tables: :class:`Table` (``to_csv``), :func:`fit_table`, :func:`separation_table`,
+:func:`detection_curves`. QIF: :func:`qif_feature`, :func:`qif_document`,
+:func:`write_qif`, :func:`validate_qif`.
+
+matplotlib and lxml load only when a function needs them.
+"""
+
+from ._figure import check_plot_path
+from ._form_plots import plot_flatness, plot_roundness, plot_straightness
+from ._other_plots import plot_detection, plot_repeated, plot_separation
+from ._qif import (
+    QIF_NAMESPACE,
+    QifCharacteristic,
+    QifFeature,
+    QifValidation,
+    qif_document,
+    qif_feature,
+    subset_schema_path,
+    validate_qif,
+    write_qif,
+)
+from ._tables import Table, detection_curves, fit_table, separation_table
+
+__all__ = [
+    "plot_straightness",
+    "plot_roundness",
+    "plot_flatness",
+    "plot_separation",
+    "plot_repeated",
+    "plot_detection",
+    "check_plot_path",
+    "Table",
+    "fit_table",
+    "separation_table",
+    "detection_curves",
+    "qif_feature",
+    "qif_document",
+    "write_qif",
+    "validate_qif",
+    "subset_schema_path",
+    "QifFeature",
+    "QifCharacteristic",
+    "QifValidation",
+    "QIF_NAMESPACE",
+]
