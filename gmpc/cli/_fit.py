@@ -8,6 +8,7 @@ import click
 import numpy as np
 
 from ._common import echo_json
+from ._outputs import check_outputs, csv_option, plot_option
 
 _FEATURES = ("line", "plane", "circle", "sphere", "cylinder", "rectangle")
 _EDGES = ("front", "left", "back", "right")
@@ -136,8 +137,33 @@ def format_rectangle(res) -> str:
 @click.option("--columns", default=None, metavar="I,J[,K]",
               help="Use only these (0-based) columns of the file.")
 @click.option("--json", "as_json", is_flag=True, help="Print the full result as JSON.")
+@plot_option("the form plot (line: straightness profile, circle: polar chart, "
+             "plane: flatness map; each with the least-squares and minimum-zone "
+             "references)")
+@csv_option("each point's coordinates and signed deviation")
+@click.option("--qif", "qif_file", type=click.Path(dir_okay=False), default=None,
+              metavar="FILE", help="Also write a QIF 3.0 Results document to FILE "
+                                   "(needs --tolerance or --diameter).")
+@click.option("--tolerance", type=float, default=None,
+              help="With --qif: the form tolerance (straightness, flatness, circularity, "
+                   "sphericity or cylindricity), in the file's unit.")
+@click.option("--diameter", type=float, default=None,
+              help="With --qif: the nominal diameter (circle, sphere, cylinder).")
+@click.option("--diameter-tolerance", type=float, default=None,
+              help="With --diameter: its symmetric tolerance (+-).")
+@click.option("--uncertainty", type=float, default=0.0, show_default=True,
+              help="With --qif: expanded uncertainty U of the values, the ISO 14253-1 "
+                   "guard band.")
+@click.option("--name", "feature_name", default=None,
+              help="With --qif: the feature's name [default: LINE1, CIR1, ...].")
+@click.option("--side", type=click.Choice(("external", "internal")), default="external",
+              show_default=True, help="With --qif: a shaft (external) or a hole (internal).")
+@click.option("--unit", default="mm", show_default=True,
+              help="Length unit of FILE (mm, um, m or in), for plot labels and QIF.")
 def fit(feature: str, file: str, method: str, algorithm: str | None, columns: str | None,
-        as_json: bool) -> None:
+        as_json: bool, plot_file: str | None, csv_file: str | None, qif_file: str | None,
+        tolerance: float | None, diameter: float | None, diameter_tolerance: float | None,
+        uncertainty: float, feature_name: str | None, side: str, unit: str) -> None:
     """Fit FEATURE to the points in FILE.
 
     FILE is CSV, TSV or whitespace text (an optional header row, # comments) or a
@@ -148,6 +174,8 @@ def fit(feature: str, file: str, method: str, algorithm: str | None, columns: st
     from .. import geometry
     from ..io import read_points
 
+    check_outputs(plot_file=plot_file, csv_file=csv_file, qif_file=qif_file)
+    _check_report_options(feature, plot_file, csv_file, qif_file, tolerance, diameter)
     if feature == "rectangle":
         res = _rectangle(file)
         if as_json:
@@ -168,3 +196,41 @@ def fit(feature: str, file: str, method: str, algorithm: str | None, columns: st
         echo_json(out)
     else:
         click.echo(format_fit(feature, result))
+    _write_reports(feature, points, result, plot_file=plot_file, csv_file=csv_file,
+                   qif_file=qif_file, unit=unit,
+                   qif={"name": feature_name or f"{_QIF_NAMES[feature]}1",
+                        "tolerance": tolerance, "diameter": diameter,
+                        "diameter_tolerance": diameter_tolerance,
+                        "uncertainty": uncertainty, "side": side})
+
+
+_QIF_NAMES = {"line": "LINE", "plane": "PLANE", "circle": "CIR", "sphere": "SPH",
+              "cylinder": "CYL"}
+_PLOTS = {"line": "plot_straightness", "circle": "plot_roundness", "plane": "plot_flatness"}
+
+
+def _check_report_options(feature, plot_file, csv_file, qif_file, tolerance, diameter):
+    from ..errors import InvalidInputError
+
+    if feature == "rectangle" and (plot_file or csv_file or qif_file):
+        raise InvalidInputError("--plot, --csv and --qif apply to fitted features, not to "
+                                "rectangles.")
+    if plot_file is not None and feature not in _PLOTS:
+        raise InvalidInputError(f"--plot draws lines, planes and circles, not a {feature}.")
+    if qif_file is not None and tolerance is None and diameter is None:
+        raise InvalidInputError("--qif needs a tolerance to decide against: give "
+                                "--tolerance (form) or --diameter with "
+                                "--diameter-tolerance.")
+    if qif_file is None and (tolerance is not None or diameter is not None):
+        raise InvalidInputError("--tolerance and --diameter are used only with --qif.")
+
+
+def _write_reports(feature, points, result, *, plot_file, csv_file, qif_file, unit, qif):
+    from .. import reports
+
+    if plot_file is not None:
+        getattr(reports, _PLOTS[feature])(points, unit=unit, path=plot_file)
+    if csv_file is not None:
+        reports.fit_table(points, result).write(csv_file)
+    if qif_file is not None:
+        reports.write_qif(qif_file, reports.qif_feature(result, **qif), unit=unit)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 from ._common import echo_json
+from ._outputs import check_outputs, csv_option, plot_option
 
 _LAYOUTS = ("equal", "inclusive", "jittered", "random", "grid", "hammersley", "halton")
 
@@ -79,9 +80,12 @@ def format_filter_plan(plan) -> str:
 @click.option("--cutoff", type=float,
               help="Line or plane, filter rule: cut-off wavelength lambda_c.")
 @click.option("--json", "as_json", is_flag=True, help="Print the full plan as JSON.")
+@plot_option("the detection probability against N for each layout, with the plan marked")
+@csv_option("the detection probability against N for each layout")
 def plan(feature: str, cone_angle, defect_width, length, defect_area, face_width,
          face_height, defect_shape, accept_rate, defect_rate, target, n_points, layout,
-         depth, noise, threshold, min_points, upr, cutoff, as_json: bool) -> None:
+         depth, noise, threshold, min_points, upr, cutoff, as_json: bool,
+         plot_file: str | None, csv_file: str | None) -> None:
     """Plan the number of points for FEATURE (circle, line or plane).
 
     By default the count finds the smallest defect for certain (circle: N >=
@@ -93,6 +97,7 @@ def plan(feature: str, cone_angle, defect_width, length, defect_area, face_width
     from ..errors import InvalidInputError
     from ..planning import filter_rule_points, plan_points
 
+    check_outputs(plot_file=plot_file, csv_file=csv_file)
     face = None
     if face_width is not None or face_height is not None:
         if face_width is None or face_height is None:
@@ -105,6 +110,7 @@ def plan(feature: str, cone_angle, defect_width, length, defect_area, face_width
                  "--points": n_points,
                  "--layout": layout, "--depth": depth, "--noise": noise,
                  "--threshold": threshold, "--min-points": min_points}
+        extra.update({"--plot": plot_file, "--csv": csv_file})
         given = [k for k, v in extra.items() if v is not None]
         if given:
             raise InvalidInputError(
@@ -127,3 +133,26 @@ def plan(feature: str, cone_angle, defect_width, length, defect_area, face_width
         echo_json(result)
     else:
         click.echo(format_plan(result))
+    if plot_file is not None or csv_file is not None:
+        from ..reports import detection_curves, plot_detection
+
+        spec = {k: v for k, v in {
+            "cone_angle": cone_angle, "defect_width": defect_width, "length": length,
+            "defect_area": defect_area, "face": face, "depth": depth, "noise": noise,
+            "threshold": threshold}.items() if v is not None}
+        if feature == "plane":
+            spec["defect_shape"] = defect_shape
+        layouts = list(_CURVE_LAYOUTS[feature])
+        if result.layout not in layouts:
+            layouts.append(result.layout)
+        curves = detection_curves(feature, layouts=layouts,
+                                  n_max=max(10, -(-3 * result.n_points // 2)), **spec)
+        if csv_file is not None:
+            curves.write(csv_file)
+        if plot_file is not None:
+            plot_detection(feature, curves=curves, plan=result, path=plot_file)
+
+
+_CURVE_LAYOUTS = {"circle": ("equal", "jittered", "random"),
+                  "line": ("equal", "jittered", "random"),
+                  "plane": ("grid", "hammersley", "random")}

@@ -6,6 +6,7 @@ import click
 import numpy as np
 
 from ._common import echo_json, fail
+from ._outputs import check_outputs, csv_option, plot_option
 
 _UM_PER_MM = 1000.0
 
@@ -141,8 +142,15 @@ def _json(res, calibration) -> dict:
 @click.option("--draws", type=int, default=1000, show_default=True,
               help="Monte Carlo draws for the straightness uncertainty.")
 @click.option("--json", "as_json", is_flag=True, help="Print the full result as JSON.")
+@plot_option("the separated profile with its +-2 sigma band (and --compare)")
+@click.option("--compare", "compare_file", type=click.Path(dir_okay=False), default=None,
+              metavar="PROFILE.csv",
+              help="With --plot: a known profile of the same part (columns position, "
+                   "profile, um) drawn against the separated one, e.g. by reversal.")
+@csv_option("the separated profile with its standard uncertainties and band")
 def separate(readings_file, spacing, model_name, shared_kb, kb, kb_std, ref_file,
-             profile_file, reference_std, draws, as_json) -> None:
+             profile_file, reference_std, draws, as_json, plot_file, compare_file,
+             csv_file) -> None:
     """Separate a part's straightness profile from three-probe READINGS.csv.
 
     READINGS.csv has the columns run, direction, position, SA, SB, SC (um) and
@@ -161,6 +169,9 @@ def separate(readings_file, spacing, model_name, shared_kb, kb, kb_std, ref_file
         fail("--kb-std needs --kb.")
     if spacing <= 0:
         fail(f"--spacing must be positive (mm), got {spacing:g}.")
+    if compare_file is not None and plot_file is None:
+        fail("--compare draws on the plot: give --plot too.")
+    check_outputs(plot_file=plot_file, csv_file=csv_file)
     model = ErrorModel.complete() if model_name == "complete" else ErrorModel.simplified()
     if shared_kb:
         model = model.replace(v=1)
@@ -175,10 +186,20 @@ def separate(readings_file, spacing, model_name, shared_kb, kb, kb_std, ref_file
     res = run(readings, spacing=spacing * _UM_PER_MM, model=model, kb=kb_arg,
               kb_std=kb_std if calibration is None else None, draws=max(draws, 0),
               mz_draws=min(200, max(draws, 0)))
+    compare = None if compare_file is None else \
+        _read_profile(compare_file, readings.n_positions + 2)
     if as_json:
         echo_json(_json(res, calibration))
     else:
         click.echo(format_separation(res, calibration))
+    if plot_file is not None or csv_file is not None:
+        from ..reports import plot_separation, separation_table
+
+        if csv_file is not None:
+            separation_table(res).write(csv_file)
+        if plot_file is not None:
+            plot_separation(res, reference=compare, reference_label=f"compared: "
+                            f"{compare_file}", path=plot_file)
 
 
 @click.command("simulate-admsys")

@@ -7,6 +7,7 @@ import math
 import click
 
 from ._common import echo_json
+from ._outputs import check_outputs, plot_option
 
 
 def _end(x: float) -> str:
@@ -42,7 +43,15 @@ def format_interval(path: str, column: str, iv) -> str:
               default="two-sided", show_default=True,
               help="A two-sided interval, or a one-sided upper or lower bound.")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
-def stats(file: str, column: str, confidence: float, side: str, as_json: bool) -> None:
+@plot_option("each value against its row (or --x-column), with the mean and its "
+             "confidence band")
+@click.option("--x-column", default=None, metavar="NAME",
+              help="With --plot: the column for the horizontal axis [default: the row "
+                   "number].")
+@click.option("--unit", default="", help="With --plot: the column's unit, for the axis "
+                                         "label (e.g. in, mm, deg).")
+def stats(file: str, column: str, confidence: float, side: str, as_json: bool,
+          plot_file: str | None, x_column: str | None, unit: str) -> None:
     """Mean of COLUMN in FILE with its Student-t confidence interval.
 
     FILE is a CSV, TSV or whitespace table with a header row and optional # comments,
@@ -51,7 +60,10 @@ def stats(file: str, column: str, confidence: float, side: str, as_json: bool) -
     from ..io import read_table
     from ..stats import mean_interval
 
-    values = read_table(file).column(column)
+    check_outputs(plot_file=plot_file)
+    table = read_table(file)
+    values = table.column(column)
+    x = None if x_column is None else table.column(x_column)
     iv = mean_interval(values, confidence=confidence, side=side)
     if as_json:
         out = iv.to_dict()
@@ -60,3 +72,9 @@ def stats(file: str, column: str, confidence: float, side: str, as_json: bool) -
         echo_json(out)
     else:
         click.echo(format_interval(file, column, iv))
+    if plot_file is not None:
+        from ..reports import plot_repeated
+
+        plot_repeated(values, x=x, confidence=confidence, side=side, name=column,
+                      unit=unit, x_label=x_column or "row (measurement number)",
+                      path=plot_file)

@@ -212,6 +212,7 @@ def _share(feature: str, spec: dict) -> float:
 
 
 def _defect(spec: dict) -> str:
-    keys = ("cone_angle", "defect_width", "length", "defect_area", "depth", "noise")
-    return ", ".join(f"{k.replace('_', ' ')} {spec[k]:g}" for k in keys
+    keys = {"cone_angle": " deg", "defect_width": "", "length": "", "defect_area": "",
+            "depth": "", "noise": ""}
+    return ", ".join(f"{k.replace('_', ' ')} {spec[k]:g}{u}" for k, u in keys.items()
                      if isinstance(spec.get(k), int | float))
