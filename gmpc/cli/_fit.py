@@ -187,6 +187,12 @@ def fit(feature: str, file: str, method: str, algorithm: str | None, columns: st
         return
 
     points = read_points(file, columns=_parse_columns(columns))
+    if plot_file is not None and feature == "line" and points.shape[1] != 2:
+        from ..errors import InvalidInputError
+
+        raise InvalidInputError(
+            f"--plot draws the straightness of points in a plane, but {file} has "
+            f"{points.shape[1]} columns; choose two with --columns, e.g. --columns 0,1.")
     func = getattr(geometry, f"fit_{feature}")
     options = {} if algorithm is None else {"algorithm": algorithm}
     result = func(points, method=method, **options)

@@ -62,11 +62,12 @@ class Table(Result):
                                     f"{', '.join(self.names)}.")
         return self.columns[self.names.index(name)]
 
-    def to_csv(self, *, digits: int = 10) -> str:
+    def to_csv(self) -> str:
         """The table as CSV text: a ``#`` title line, a header row, then the rows.
 
-        Integral columns are written as integers, others with `digits` significant
-        digits; a missing value (NaN) is an empty cell.
+        Integral columns are written as integers, others as the shortest text that
+        reads back to the same float64 (nothing is lost); a missing value (NaN) is an
+        empty cell.
         """
         buf = io.StringIO()
         if self.title:
@@ -80,7 +81,7 @@ class Table(Result):
             for c, is_int in zip(self.columns, ints, strict=True):
                 v = float(c[i])
                 row.append("" if math.isnan(v) else
-                           (str(int(v)) if is_int else f"{v:.{digits}g}"))
+                           (str(int(v)) if is_int else repr(v)))
             w.writerow(row)
         return buf.getvalue()
 

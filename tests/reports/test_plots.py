@@ -1,0 +1,281 @@
+"""Every plot is drawn, written as PNG and SVG, read back, and checked.
+
+Checks: the zone lines bound the plotted data (read back from the figure's artists,
+compared with gmpc's fits computed independently here), the axes carry labels with
+units, and no text is clipped by the figure edge or overlaps another text.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from lxml import etree
+from matplotlib.image import imread
+
+import gmpc
+from gmpc import reports
+from gmpc.errors import InvalidInputError
+from gmpc.io import read_table
+
+from .._support import DATASETS
+from ._figcheck import artist, has_unit, layout_problems
+
+
+def straightness_points():
+    # A wavy, tilted 400 mm profile with 23 points 18 mm apart (seed 001's set-up),
+    # deviations of some tens of um.
+    rng = np.random.default_rng(3)
+    x = np.linspace(0.0, 396.0, 23)
+    y = 0.03 * np.sin(x / 60.0) + 4e-5 * x + 0.004 * rng.standard_normal(23)
+    return np.column_stack([x, y])
+
+
+def roundness_points():
+    rng = np.random.default_rng(5)
+    t = np.linspace(0, 2 * np.pi, 90, endpoint=False)
+    r = 25 + 0.004 * np.cos(3 * t) + 0.002 * np.cos(5 * t + 1) + 8e-4 * rng.standard_normal(90)
+    return np.column_stack([3 + r * np.cos(t), 4 + r * np.sin(t)])
+
+
+def flatness_points():
+    # seed 001's 500 x 300 mm granite plate, a few um of form
+    rng = np.random.default_rng(7)
+    x, y = np.meshgrid(np.linspace(0, 500, 11), np.linspace(0, 300, 7))
+    z = 0.004 * np.sin(x / 160) * np.cos(y / 120) + 0.001 * rng.standard_normal(x.shape)
+    return np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+
+
+def read_back(fig, tmp_path, name):
+    """Write PNG and SVG, open both, and return the PNG pixels."""
+    png, svg = tmp_path / f"{name}.png", tmp_path / f"{name}.svg"
+    fig.savefig(png, dpi=100)
+    fig.savefig(svg)
+    pixels = imread(png)
+    w, h = fig.get_size_inches() * 100
+    assert pixels.shape[:2] == (round(h), round(w))
+    assert pixels[..., :3].std() > 0.05  # not a blank canvas
+    root = etree.parse(str(svg)).getroot()
+    assert root.tag == "{http://www.w3.org/2000/svg}svg"
+    return pixels
+
+
+def check_labels(ax):
+    for label in (ax.get_xlabel(), ax.get_ylabel()):
+        assert has_unit(label), label
+
+
+def test_straightness_zone_bounds_the_profile(tmp_path):
+    pts = straightness_points()
+    fig = reports.plot_straightness(pts, path=tmp_path / "s.png")
+    read_back(fig, tmp_path, "straightness")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+    ax = fig.axes[0]
+    check_labels(ax)
+    assert layout_problems(fig) == []
+    u, v = artist(fig, "data").get_data()
+    mz = gmpc.fit_line(pts, method="minimum_zone")
+    ls = gmpc.fit_line(pts)
+    um = 1000.0
+    np.testing.assert_allclose(v, ls.deviations * um, rtol=0, atol=1e-9)
+    tol = 1e-9 * mz.form_error * um
+    lines = {}
+    for side in ("upper", "lower"):
+        xs, ys = artist(fig, f"mz-{side}").get_data()
+        lines[side] = np.interp(u, xs, ys)
+    assert np.all(v <= lines["upper"] + tol) and np.all(v >= lines["lower"] - tol)
+    # the zone touches its contact points, and its width is the fit's zone width
+    cu, cv = artist(fig, "contacts").get_data()
+    gap = np.minimum(np.abs(cv - np.interp(cu, u, lines["upper"])),
+                     np.abs(cv - np.interp(cu, u, lines["lower"])))
+    assert np.all(gap <= tol)
+    cos = abs(float(mz.direction @ ls.direction))
+    np.testing.assert_allclose(lines["upper"] - lines["lower"], mz.form_error * um / cos,
+                               rtol=1e-9)
+    # the least-squares envelope holds the data and is at least as wide (MZ <= LS)
+    top = artist(fig, "ls-upper").get_data()[1][0]
+    bottom = artist(fig, "ls-lower").get_data()[1][0]
+    assert bottom <= v.min() and v.max() <= top
+    assert top - bottom >= mz.form_error * um * (1 - 1e-12)
+
+
+def test_roundness_circles_bound_the_profile(tmp_path):
+    pts = roundness_points()
+    fig = reports.plot_roundness(pts)
+    read_back(fig, tmp_path, "roundness")
+    assert layout_problems(fig) == []
+    theta, r = artist(fig, "data").get_data()
+
+    def curve(gid):
+        t, rr = artist(fig, gid).get_data()
+        # the curves are sampled at every data angle, so this look-up is exact
+        return np.interp(theta, t, rr)
+
+    tol = 1e-9
+    assert np.all(r <= curve("minimum_zone-0") + tol)
+    assert np.all(r >= curve("minimum_zone-1") - tol)
+    assert np.all(r <= curve("minimum_circumscribed-0") + tol)
+    assert np.all(r >= curve("maximum_inscribed-0") - tol)
+    # the contact points lie on the MZ circles
+    ct, cr = artist(fig, "contacts").get_data()
+    on = np.minimum(np.abs(cr - np.interp(ct, *artist(fig, "minimum_zone-0").get_data())),
+                    np.abs(cr - np.interp(ct, *artist(fig, "minimum_zone-1").get_data())))
+    assert np.all(on <= 1e-6)
+    # the radial scale is in um, the angle in degrees, both said in the caption
+    caption = " ".join(t.get_text() for t in fig.texts)
+    assert "\u00b5m" in caption and "degrees" in caption
+    assert all(t.get_text().endswith("\u00b0") for t in fig.axes[0].get_xticklabels())
+
+
+def test_roundness_of_3d_points_uses_their_plane(tmp_path):
+    path = DATASETS / "nist" / "nist_l2_circle2d_cir2d06.csv"
+    from gmpc.io import read_points
+
+    pts = read_points(path)
+    fig = reports.plot_roundness(pts, path=tmp_path / "c.svg")
+    assert layout_problems(fig) == []
+    theta, r = artist(fig, "data").get_data()
+    t, outer = artist(fig, "minimum_zone-0").get_data()
+    assert np.all(r <= np.interp(theta, t, outer) + 1e-9)
+
+
+def test_flatness_colours_span_the_zone(tmp_path):
+    pts = flatness_points()
+    fig = reports.plot_flatness(pts)
+    read_back(fig, tmp_path, "flatness")
+    assert layout_problems(fig) == []
+    ax, bar = fig.axes[0], fig.axes[1]
+    check_labels(ax)
+    assert has_unit(bar.get_ylabel())
+    mz = gmpc.fit_plane(pts, method="minimum_zone")
+    half = 500.0 * mz.form_error  # um
+    surface = artist(fig, "surface")
+    np.testing.assert_allclose([surface.levels[0], surface.levels[-1]], [-half, half],
+                               rtol=1e-12)
+    np.testing.assert_allclose(surface.get_clim(), (-half, half), rtol=1e-12)
+    heights = mz.deviations * 1000.0
+    assert np.all(np.abs(heights) <= half * (1 + 1e-9))
+    x, y = artist(fig, "data").get_data()
+    # a level plate keeps x and y (to the plane's tilt, 1e-5 rad, times the heights)
+    np.testing.assert_allclose(np.column_stack([x, y]), pts[:, :2], atol=1e-6)
+    for role, sign in (("upper", 1), ("lower", -1)):
+        cx, cy = artist(fig, f"contacts-{role}").get_data()
+        idx = [int(np.argmin(np.hypot(x - a, y - b))) for a, b in zip(cx, cy, strict=True)]
+        assert len(idx) >= 1
+        assert np.allclose(heights[idx], sign * half, atol=1e-9 * half)
+
+
+def test_separation_band_and_reference(tmp_path):
+    from gmpc.separation import AdmsysRig, ErrorModel, separate, simulate_admsys
+
+    sim = simulate_admsys("artefact1", rig=AdmsysRig(reversed_runs=2), rng=1)
+    res = separate(sim.readings, spacing=18_000, model=ErrorModel.complete().replace(v=1),
+                   draws=50)
+    fig = reports.plot_separation(res, reference=sim.profile, reference_label="true")
+    read_back(fig, tmp_path, "separation")
+    assert layout_problems(fig) == []
+    check_labels(fig.axes[0])
+    x, p = artist(fig, "data").get_data()
+    np.testing.assert_allclose(x, res.positions / 1000.0)
+    np.testing.assert_allclose(p, res.profile)
+    band = artist(fig, "band").get_paths()[0].vertices
+    low, high = res.band(2.0)
+    assert band[:, 1].min() == pytest.approx(low.min()) and \
+        band[:, 1].max() == pytest.approx(high.max())
+    _, ref = artist(fig, "reference").get_data()
+    m = np.arange(ref.size)
+    assert abs(np.polyfit(m, ref, 1)).max() < 1e-9  # drawn about its LS line
+    # the simulation's true profile lies inside the 2-sigma band almost everywhere
+    inside = np.mean((ref >= low) & (ref <= high))
+    assert inside >= 0.9
+
+
+def test_repeated_measurements_thesis_figure_4_1(tmp_path):
+    diag1 = read_table(DATASETS / "thesis" / "table_4_1_rectangle_results.csv").column("DIAG1")
+    fig = reports.plot_repeated(diag1, name="DIAG1", unit="in")
+    read_back(fig, tmp_path, "repeated")
+    assert layout_problems(fig) == []
+    ax = fig.axes[0]
+    assert has_unit(ax.get_ylabel())  # x is a count: measurement number
+    x, y = artist(fig, "data").get_data()
+    np.testing.assert_array_equal(x, np.arange(1, 21))
+    # thesis Table 4.1, printed: mean 6.104095, 95 % interval (6.10384, 6.10435)
+    mean = artist(fig, "mean").get_data()[1][0]
+    assert round(mean, 6) == 6.104095
+    band = artist(fig, "band").get_paths()[0].vertices[:, 1]
+    assert (round(band.min(), 5), round(band.max(), 5)) == (6.10384, 6.10435)
+
+
+def test_repeated_one_sided_bound_thesis_table_4_2(tmp_path):
+    t = read_table(DATASETS / "thesis" / "table_4_2_cast_results.csv")
+    fig = reports.plot_repeated(t.column("R"), x=t.column("N"), side="upper", name="R",
+                                unit="in", x_label="number of points N")
+    assert layout_problems(fig) == []
+    bound = artist(fig, "bound").get_data()[1][0]
+    # independent: mean + t(0.95, 17) s / sqrt(18) from the rows, by scipy directly
+    from scipy import stats
+
+    r = t.column("R")
+    expected = r.mean() + stats.t.ppf(0.95, 17) * r.std(ddof=1) / math.sqrt(18)
+    assert bound == pytest.approx(expected, rel=1e-14)
+    # the thesis printed 1.5373768 with t rounded to 1.740: the same to 1e-6
+    assert abs(bound - 1.5373768) < 1e-6
+
+
+def test_detection_curves_and_plan(tmp_path):
+    plan = gmpc.plan_points("circle", cone_angle=30, accept_rate=0.01, defect_rate=0.05)
+    fig = reports.plot_detection("circle", plan=plan, cone_angle=30)
+    read_back(fig, tmp_path, "detection")
+    assert layout_problems(fig) == []
+    ax = fig.axes[0]
+    assert "N" in ax.get_xlabel() and "probability" in ax.get_ylabel()
+    n, p = artist(fig, "layout-equal").get_data()
+    # thesis §3.1.2: equal spacing finds a 30 degree defect for certain from N = 12
+    assert p[list(n).index(12)] == 1.0 and p[list(n).index(11)] < 1.0
+    _, pr = artist(fig, "layout-random").get_data()
+    np.testing.assert_allclose(pr, 1 - (1 - 30 / 360) ** n, rtol=1e-12)
+    pn, pp = artist(fig, "plan").get_data()
+    assert (pn[0], pp[0]) == (plan.n_points, plan.detection_probability)
+
+
+def test_plane_detection_curves_are_probabilities():
+    fig = reports.plot_detection("plane", defect_area=100, face=(100, 60), n_max=20)
+    assert layout_problems(fig) == []
+    for name in ("grid", "hammersley", "random"):
+        _, p = artist(fig, f"layout-{name}").get_data()
+        p = p[np.isfinite(p)]
+        assert np.all((p >= 0) & (p <= 1))
+
+
+@pytest.mark.parametrize("bad,match", [
+    ("plot.pdf", "must end in .png or .svg"),
+    ("no_such_folder/plot.png", "does not exist"),
+])
+def test_bad_plot_paths(tmp_path, monkeypatch, bad, match):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InvalidInputError, match=match):
+        reports.plot_straightness(straightness_points(), path=bad)
+
+
+def test_bad_plot_input():
+    with pytest.raises(InvalidInputError, match=r"shape \(n, 2\)"):
+        reports.plot_straightness(flatness_points())
+    with pytest.raises(InvalidInputError, match="result must be a SeparationResult"):
+        reports.plot_separation([1, 2, 3])
+    with pytest.raises(InvalidInputError, match="x must hold 3 finite values"):
+        reports.plot_repeated([1.0, 2.0, 3.0], x=[1, 2])
+    with pytest.raises(InvalidInputError, match="feature"):
+        reports.plot_detection("sphere", cone_angle=30)
+
+
+def test_import_gmpc_does_not_load_matplotlib_or_lxml():
+    import subprocess
+    import sys
+
+    code = ("import sys, gmpc, gmpc.reports; "
+            "print('matplotlib' in sys.modules, 'lxml' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={"PYTHONPATH": str(DATASETS.parent)})
+    assert out.stdout.split() == ["False", "False"]
+
