@@ -65,38 +65,41 @@ def plot_straightness(points: Any, *, unit: str = "mm", title: str | None = None
     ls = fit_line(pts)
     mz = fit_line(pts, method="minimum_zone")
     factor, dev_unit = deviation_scale(unit)
+    # micrometre profiles (a separation's) are hundreds of mm long: positions in mm
+    x_scale, x_unit = (1e-3, "mm") if unit in ("um", "\u00b5m") else (1.0, unit)
     axis, normal = ls.direction, ls.normal
     u_all = (pts - ls.point) @ axis
     u0 = float(u_all.min())
     u = u_all - u0
     v = ls.deviations
     ends = [0.0, float(u.max())]
+    xe = [e * x_scale for e in ends]
 
     fig = new_figure(7.5, 5.0)
     ax = fig.add_subplot()
-    ax.plot(u, v * factor, "-o", color=COLORS["data"], ms=3.5, lw=0.8,
+    ax.plot(u * x_scale, v * factor, "-o", color=COLORS["data"], ms=3.5, lw=0.8,
             label=f"profile ({ls.n_points} points)", gid="data")
-    ax.plot(ends, [0.0, 0.0], color=COLORS["least_squares"], lw=1.6,
+    ax.plot(xe, [0.0, 0.0], color=COLORS["least_squares"], lw=1.6,
             label="least-squares line", gid="ls-line")
     for side, value in (("upper", v.max()), ("lower", v.min())):
-        ax.plot(ends, [value * factor] * 2, ":", color=COLORS["least_squares"], lw=1.0,
+        ax.plot(xe, [value * factor] * 2, ":", color=COLORS["least_squares"], lw=1.0,
                 label="least-squares envelope" if side == "upper" else None,
                 gid=f"ls-{side}")
     half = 0.5 * mz.form_error
     n_mz = mz.normal if float(mz.normal @ normal) >= 0 else -mz.normal
     _, mid = _line_in_frame(mz.point, mz.direction, ls.point, axis, normal, u0, ends)
-    ax.plot(ends, mid * factor, "--", color=COLORS["minimum_zone"], lw=1.4,
+    ax.plot(xe, mid * factor, "--", color=COLORS["minimum_zone"], lw=1.4,
             label="minimum-zone (Chebyshev) line", gid="mz-line")
     for sign, side in ((1.0, "upper"), (-1.0, "lower")):
         _, vv = _line_in_frame(mz.point + sign * half * n_mz, mz.direction, ls.point,
                                axis, normal, u0, ends)
-        ax.plot(ends, vv * factor, "-", color=COLORS["minimum_zone"], lw=1.0,
+        ax.plot(xe, vv * factor, "-", color=COLORS["minimum_zone"], lw=1.0,
                 label="minimum zone" if side == "upper" else None, gid=f"mz-{side}")
     idx = [c.index for c in mz.contacts]
     if idx:
-        ax.plot(u[idx], v[idx] * factor, "o", mfc="none", mec=COLORS["minimum_zone"],
+        ax.plot(u[idx] * x_scale, v[idx] * factor, "o", mfc="none", mec=COLORS["minimum_zone"],
                 ms=9, mew=1.5, ls="none", label="contact points", gid="contacts")
-    ax.set_xlabel(f"position along the line ({unit})")
+    ax.set_xlabel(f"position along the line ({x_unit})")
     ax.set_ylabel(f"deviation from the least-squares line ({dev_unit})")
     ax.set_title(title or (f"Straightness: minimum zone {_fmt(mz.form_error * factor)} "
                            f"{dev_unit}, least squares {_fmt(ls.form_error * factor)} "

@@ -26,7 +26,7 @@ def run(*args):
 
 
 @pytest.mark.parametrize("feature,file,extra", [("circle", CIRCLE, ()),
-                                                ("line", LINE, ("--columns", "0,1")),
+                                                ("line", LINE, ("--columns", "1,2")),
                                                 ("plane", PLANE, ())])
 def test_fit_plot_csv_and_qif(tmp_path, feature, file, extra):
     png, csv, qif = tmp_path / "f.png", tmp_path / "f.csv", tmp_path / "f.qif"
