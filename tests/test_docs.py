@@ -104,10 +104,22 @@ def test_python_examples(page_folder, monkeypatch, page):
     assert runner.summarize(verbose=False).failed == 0
 
 
+# Pages written on other branches that the guide already links to. Remove an entry
+# when its branch is merged: from then on its links are checked like any other.
+ARRIVING = {"form-evaluation.md": "issue 3 (branch minzone)",
+            "avail.md": "issue 6 (branch interpreter)"}
+
+
 def test_pages_link_only_to_files_that_exist():
+    missing = []
     for page in PAGES:
         for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text()):
-            if "://" in target:
+            if "://" in target or (page.parent / target).exists():
                 continue
-            assert (page.parent / target).exists(), f"{page.name} links to {target}"
+            if target in ARRIVING:
+                continue
+            missing.append(f"{page.name} -> {target}")
+    assert missing == []
+    for name in ARRIVING:  # once the page is here, its entry must go
+        assert not (DOCS / name).exists(), f"{name} has arrived: remove it from ARRIVING"
 

@@ -40,3 +40,22 @@ def test_ci_runs_the_readme_commands():
     assert 'bash -c "$MAIN_COMMAND"' in ci
     assert "ruff check" in ci
     assert "python3 -m venv" in ci
+
+
+def test_readme_qif_excerpt_is_what_the_command_writes(tmp_path, monkeypatch):
+    from click.testing import CliRunner
+
+    from gmpc.cli import cli
+
+    text = (ROOT / "README.md").read_text()
+    command = re.search(r"^\$ (gmpc fit .*--qif bore\.qif.*)$", text, re.M).group(1)
+    excerpt = re.search(r"```xml\n(.*?)```", text, re.S).group(1)
+    (tmp_path / "datasets").symlink_to(ROOT / "datasets", target_is_directory=True)
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(cli, shlex.split(command)[1:])
+    assert result.exit_code == 0, result.output
+    written = [ln.strip() for ln in (tmp_path / "bore.qif").read_text().splitlines()]
+    shown = [ln.strip() for ln in excerpt.splitlines()]
+    start = written.index(shown[0])
+    assert written[start:start + len(shown)] == shown
+    assert (tmp_path / "roundness.png").stat().st_size > 10_000

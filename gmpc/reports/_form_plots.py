@@ -207,9 +207,11 @@ def plot_roundness(points: Any, *, unit: str = "mm", title: str | None = None,
             ax.plot(grid, radial(devs[f"{m}-{k}"]), styles[m], color=COLORS[m], lw=1.3,
                     label=label or None, gid=f"{m}-{k}")
     closed = np.append(order, order[0])
-    ax.plot(theta[closed], radial(devs["data"][closed]), "-", color=COLORS["data"],
-            lw=0.8, marker="o", ms=2.5, label=f"profile ({ls.n_points} points)",
-            gid="data")
+    # A trace joins a few points; with many noisy ones it turns into a hairball.
+    trace = "-" if ls.n_points <= 120 else "none"
+    ax.plot(theta[closed], radial(devs["data"][closed]), ls=trace, color=COLORS["data"],
+            lw=0.8, marker="o", ms=2.5 if trace == "-" else 1.8,
+            label=f"profile ({ls.n_points} points)", gid="data")
     mz = fits["minimum_zone"]
     idx = [c.index for c in mz.contacts]
     if idx:
@@ -221,6 +223,9 @@ def plot_roundness(points: Any, *, unit: str = "mm", title: str | None = None,
     ax.set_rlim(0.0, radial(hi) + 0.05 * span)
     ax.set_rlabel_position(100.0)
     ax.tick_params(axis="y", labelsize=8)
+    for label in ax.get_yticklabels():  # readable over the curves
+        label.set_bbox({"facecolor": "white", "edgecolor": "none", "alpha": 0.8, "pad": 1})
+        label.set_zorder(5)
     ax.grid(True, lw=0.4, alpha=0.6)
     fig.suptitle(title or (
         f"Roundness: MZ {_fmt(mz.form_error * factor)}, LS {_fmt(ls.form_error * factor)}, "
