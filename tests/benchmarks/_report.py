@@ -41,6 +41,17 @@ def median_time(func: Callable[[], object], *, repeat: int = 5, min_time: float 
     return statistics.median(samples)
 
 
+def progress(items, label: str):
+    """Iterate over `items` with gmpc's progress bar on stderr (terminals only)."""
+    from gmpc._progress import Progress
+
+    items = list(items)
+    with Progress(len(items), label) as bar:
+        for i, item in enumerate(items):
+            yield item
+            bar.update(i + 1)
+
+
 def machine_line() -> str:
     """One line describing where the numbers were measured."""
     return (f"{platform.machine()}, {os.cpu_count()} cores, Python "

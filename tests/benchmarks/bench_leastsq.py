@@ -24,6 +24,7 @@ from tests.benchmarks._report import (  # noqa: E402
     machine_line,
     markdown_table,
     median_time,
+    progress,
     write_section,
 )
 from tests.geometry import _constructed as C  # noqa: E402
@@ -167,7 +168,7 @@ def main() -> None:
                 + [_fmt_err(_circle_error(f(arc_pts), np.array([812.5, -433.2]), 40.0))
                    for f in peers.values()])
     times_1e6 = {}
-    for n in sizes:
+    for n in progress(sizes, "circle sizes"):
         center = np.array([812.5, -433.2])
         pts = C.circle2d(rng, n=n, center=center, radius=40.0, amplitude=2e-3)
         errs, times = [], []
@@ -193,7 +194,7 @@ def main() -> None:
         _fmt_err(_plane_error(f(pts), ref["point on plane"], ref["unit normal"]))
         for f in ppeers.values()])
     ptimes_1e6 = {}
-    for n in sizes:
+    for n in progress(sizes, "plane sizes"):
         point = np.array([512.0, -300.0, 95.0])
         normal = np.array([0.2, -0.3, 0.93])
         normal /= np.linalg.norm(normal)
