@@ -310,7 +310,7 @@ def plot_flatness(points: Any, *, unit: str = "mm", title: str | None = None,
     ax.set_ylabel(f"{names[1]} ({unit})")
     ax.set_title(title or (f"Flatness: minimum zone {_fmt(mz.form_error * factor)} "
                            f"{dev_unit}, least squares {_fmt(ls.form_error * factor)} "
-                           f"{dev_unit}"), fontsize=11)
+                           f"{dev_unit}"), fontsize=11, pad=12)
     fig.legend(loc="outside lower center", ncols=3, fontsize=8, frameon=False)
     save_figure(fig, path)
     return fig
