@@ -95,6 +95,9 @@ __all__ = [
     "separate",
     "SeparationResult",
     "simulate_admsys",
+    "interpreter",
+    "load_program",
+    "run_program",
 ]
 
 # Planning, statistics and separation load scipy.stats or scipy.sparse (about 0.6 s),
@@ -116,11 +119,14 @@ _LAZY = {
     "Decision": "gmpc.stats",
     "Verdict": "gmpc.stats",
     "reference_interval": "gmpc.stats",
+    "interpreter": "gmpc.interpreter",
+    "load_program": "gmpc.interpreter",
+    "run_program": "gmpc.interpreter",
 }
 
 
 def __getattr__(name: str):
-    """Import the planning, statistics and separation names on first use (PEP 562)."""
+    """Import the planning, statistics, separation and interpreter names on first use."""
     if name in _LAZY:
         import importlib
 

@@ -5,6 +5,8 @@ One harness for every page of docs/ and the README, and both kinds of block:
 - ``console`` blocks: each ``$ gmpc ...`` line is run (through click's CliRunner) and
   its output compared exactly with the lines that follow it. A command shown without
   output must succeed; one whose output starts with ``Error:`` must fail with status 1.
+  The shell features the pages use are honoured: wildcards, ``2>/dev/null``,
+  ``> FILE`` and ``| head -N``.
 - ``python`` blocks with ``>>>`` prompts: run as one doctest per page, so later blocks
   see the names that earlier ones defined.
 
@@ -16,6 +18,7 @@ there, and a later command of the same page can read them.
 from __future__ import annotations
 
 import doctest
+import glob
 import re
 import shlex
 from pathlib import Path
@@ -78,19 +81,49 @@ def test_every_guide_has_tested_examples():
     assert len(CONSOLE) >= 40
 
 
+def run_console(command: str) -> tuple[int, str]:
+    """Run one console line: ``gmpc ...`` with ``2>/dev/null``, ``> FILE``, ``| head -N``.
+
+    Returns the exit status and what a terminal would show.
+    """
+    stages = command.split(" | ")
+    argv = shlex.split(stages[0])
+    assert argv[0] == "gmpc", f"console examples run gmpc, got {command!r}"
+    drop_stderr = "2>/dev/null" in argv
+    argv = [a for a in argv if a != "2>/dev/null"]
+    # the shell expands wildcards before gmpc sees them
+    argv = [m for a in argv for m in (sorted(glob.glob(a)) or [a] if "*" in a else [a])]
+    target = None
+    if ">" in argv:
+        k = argv.index(">")
+        target, argv = argv[k + 1], argv[:k]
+    result = CliRunner().invoke(cli, argv[1:])
+    shown = "" if drop_stderr else result.stderr
+    if target is not None:
+        Path(target).write_text(result.stdout)
+    else:
+        shown = result.output if not drop_stderr else result.stdout
+    for stage in stages[1:]:
+        words = shlex.split(stage)
+        assert words[0] == "head" and words[1].startswith("-"), f"unsupported {stage!r}"
+        shown = "\n".join(shown.splitlines()[:int(words[1][1:])])
+    return result.exit_code, shown
+
+
 @pytest.mark.parametrize("page,command,expected", CONSOLE,
                          ids=[f"{p.name}:{c[:70]}" for p, c, _ in CONSOLE])
 def test_console_example(page_folder, monkeypatch, page, command, expected):
     monkeypatch.chdir(page_folder(page))
-    argv = shlex.split(command)
-    assert argv[0] == "gmpc", f"{page.name}: console examples run gmpc, got {command!r}"
-    result = CliRunner().invoke(cli, argv[1:])
+    status, shown = run_console(command)
+    if not expected.strip():
+        assert status == 0, shown  # shown without output: it must simply succeed
+        return
+    # with output shown, the output is the check; status 1 is a deliberate outcome
+    # (an error message, a program check that found errors), 2 and 70 never are
+    assert status in (0, 1), shown
     if expected.startswith("Error:"):
-        assert result.exit_code == 1, result.output
-    else:
-        assert result.exit_code == 0, result.output
-    if expected.strip():
-        assert result.output.rstrip("\n") == expected
+        assert status == 1, shown
+    assert shown.rstrip("\n") == expected
 
 
 @pytest.mark.parametrize("page", PYTHON, ids=lambda p: p.name)
@@ -104,22 +137,12 @@ def test_python_examples(page_folder, monkeypatch, page):
     assert runner.summarize(verbose=False).failed == 0
 
 
-# Pages written on other branches that the guide already links to. Remove an entry
-# when its branch is merged: from then on its links are checked like any other.
-ARRIVING = {"form-evaluation.md": "issue 3 (branch minzone)",
-            "avail.md": "issue 6 (branch interpreter)"}
-
-
 def test_pages_link_only_to_files_that_exist():
     missing = []
     for page in PAGES:
         for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text()):
             if "://" in target or (page.parent / target).exists():
                 continue
-            if target in ARRIVING:
-                continue
             missing.append(f"{page.name} -> {target}")
     assert missing == []
-    for name in ARRIVING:  # once the page is here, its entry must go
-        assert not (DOCS / name).exists(), f"{name} has arrived: remove it from ARRIVING"
 

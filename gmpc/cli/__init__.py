@@ -22,6 +22,8 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "part": ("gmpc.cli._part", "part"),
     "separate": ("gmpc.cli._separate", "separate"),
     "simulate-admsys": ("gmpc.cli._separate", "simulate_admsys"),
+    "run": ("gmpc.cli._run", "run"),
+    "check": ("gmpc.cli._run", "check"),
 }
 
 

@@ -95,53 +95,72 @@ def _initial_reference(x: np.ndarray) -> Reference | None:
     return None
 
 
-def _reference_by_lp(g: np.ndarray, f: np.ndarray, working: np.ndarray) -> Reference:
-    theta, h, active, signs, _ = solve_seed_lp(g[working], f[working])
-    idx = working[active]
-    if idx.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[idx], signs):
+def _reference_by_lp(gw: np.ndarray, fw: np.ndarray, working: np.ndarray) -> Reference:
+    """A reference from the LP on the working set (rows gw, fw of `working`)."""
+    _, _, active, signs, _ = solve_seed_lp(gw, fw)
+    if active.shape[0] != gw.shape[1] + 1 or not is_dual_feasible(gw[active], signs):
         raise DegenerateGeometryError(
             "the points do not determine a minimum zone (too few in general position)."
         )
-    return Reference(idx, signs)
+    return Reference(working[active], signs)
 
 
-def _solve_in_frame(q: np.ndarray, normal: np.ndarray, ref: Reference | None,
-                    tol: float, algorithm: str):
+def _to_frame(q: np.ndarray, normal: np.ndarray):
     basis = _frame(normal)
-    local = q @ basis.T
-    x, z = local[:, :-1], local[:, -1]
-    g = np.column_stack([np.ones(q.shape[0]), x])
+    return basis, q @ np.ascontiguousarray(basis.T)
+
+
+def _solve_in_frame(local: np.ndarray, ref: Reference | None, tol: float, algorithm: str):
+    n = local.shape[0]
+    z = local[:, -1]
+
+    def rows(idx):
+        return np.column_stack([np.ones(idx.size), local[idx, :-1]]), local[idx, -1]
+
     if algorithm == "lp":
-        theta, _, active, signs, _ = solve_seed_lp(g, z)
+        g, f = rows(np.arange(n))
+        theta, _, active, signs, _ = solve_seed_lp(g, f)
         ref = Reference(active, signs)
         if active.shape[0] != g.shape[1] + 1 or not is_dual_feasible(g[active], signs):
             raise DegenerateGeometryError(
                 "the points do not determine a minimum zone (too few in general position)."
             )
-        return theta, ref, 1, 1, basis
+        return theta, ref, 1
+
+    def resid(theta):
+        return local @ np.append(-theta[1:], 1.0) - theta[0]
+
     working = extreme_indices(z, _WORKING)
-    if ref is None or not is_dual_feasible(g[ref.index], ref.sign):
-        ref = _initial_reference(x[working])
-        ref = (Reference(working[ref.index], ref.sign) if ref is not None
-               else _reference_by_lp(g, z, working))
-    theta, _, ref, iters, passes = solve_on_working_set(g, z, working, ref, tol=tol)
-    return theta, ref, iters, passes, basis
+    if ref is None or not is_dual_feasible(rows(ref.index)[0], ref.sign):
+        ref = _initial_reference(local[working, :-1])
+        if ref is not None:
+            ref = Reference(working[ref.index], ref.sign)
+        else:
+            gw, fw = rows(working)
+            ref = _reference_by_lp(gw, fw, working)
+    theta, _, ref, iters, _ = solve_on_working_set(rows, resid, working, ref, tol=tol)
+    return theta, ref, iters
 
 
-def _zone(points: np.ndarray, algorithm: str, feature: str):
+def _is_fixed_point(local: np.ndarray, ref: Reference, tol: float) -> bool:
+    """Whether `ref` is already optimal for the vertical problem in this frame."""
+    z = local[:, -1]
+    upper, lower = float(z.max()), float(z.min())
+    zr = local[ref.index, -1]
+    on = np.where(ref.sign > 0, np.abs(zr - upper), np.abs(zr - lower)) <= 4 * tol
+    g = np.column_stack([np.ones(ref.index.size), local[ref.index, :-1]])
+    return bool(on.all()) and is_dual_feasible(g, ref.sign)
+
+
+def _zone(points: np.ndarray, algorithm: str):
     """Minimum zone of 2-D (lines) or 3-D (planes) points in scaled coordinates."""
     n, d = points.shape
     centroid, scale, q = centre_and_scale(points)
     s, vt = principal_axes(q)
-    if s[d - 2] <= _FLAT * s[0]:
-        what = "line" if d == 2 else "plane"
-        if d == 2:
-            raise DegenerateGeometryError(
-                "points are all identical or collinear on one point; a line needs at "
-                "least 2 distinct points."
-            )
+    # (The registry has already rejected sets of identical points.)
+    if d == 3 and s[1] <= _FLAT * s[0]:
         raise DegenerateGeometryError(
-            f"points are collinear; a {what} needs points that are not all on one line."
+            "points are collinear; a plane needs points that are not all on one line."
         )
     tol = rounding_tol(float(np.abs(q).max()))
     normal = vt[d - 1]
@@ -153,26 +172,29 @@ def _zone(points: np.ndarray, algorithm: str, feature: str):
     ref = None
     seen: set[tuple] = set()
     total = 0
+    basis, local = _to_frame(q, normal)
     for _ in range(100):
-        theta, ref, iters, _, basis = _solve_in_frame(q, normal, ref, tol, algorithm)
+        theta, ref, iters = _solve_in_frame(local, ref, tol, algorithm)
         total += iters
         key = tuple(sorted(zip(ref.index.tolist(), ref.sign.tolist(), strict=True)))
-        # The zone planes are z = theta0 + theta1 x (+ theta2 y) in this frame.
-        local_normal = np.concatenate([-theta[1:], [1.0]])
-        new_normal = basis.T @ (local_normal / np.linalg.norm(local_normal))
         if key in seen:
             break
         seen.add(key)
-        normal = new_normal
-    return _finish(points, centroid, scale, q, normal, ref, tol, total, algorithm)
+        # The zone planes are z = theta0 + theta1 x (+ theta2 y) in this frame.
+        local_normal = np.concatenate([-theta[1:], [1.0]])
+        normal = basis.T @ (local_normal / np.linalg.norm(local_normal))
+        basis, local = _to_frame(q, normal)
+        if _is_fixed_point(local, ref, tol):
+            break
+    return _finish(points, centroid, scale, q, normal, ref, tol, total, algorithm,
+                   frame=(basis, local))
 
 
 def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
-            notes=()):
+            notes=(), frame=None):
     n, d = points.shape
-    basis = _frame(normal)
-    local = q @ basis.T
-    x, z = local[:, :-1], local[:, -1]
+    basis, local = _to_frame(q, normal) if frame is None else frame
+    x, z = local[:, :-1], np.ascontiguousarray(local[:, -1])
     upper, lower = float(z.max()), float(z.min())
     width = upper - lower
     mid = 0.5 * (upper + lower)
@@ -256,12 +278,10 @@ def _projected_width(x: np.ndarray, z: np.ndarray, ref_index: np.ndarray, d: int
     """A lower bound on the width of the points' projection onto the zone's plane."""
     if d == 2:
         return float(x[:, 0].max() - x[:, 0].min())
-    # The width of any subset is a lower bound: use the extremes in 16 directions.
-    ang = np.linspace(0.0, math.pi, 8, endpoint=False)
-    dirs = np.column_stack([np.cos(ang), np.sin(ang)])
-    proj = x @ dirs.T
-    sub = np.unique(np.concatenate([np.argmax(proj, axis=0), np.argmin(proj, axis=0),
-                                    ref_index]))
+    # The width of any subset is a lower bound: the contacts and the extremes in x, y.
+    xs, ys = x[:, 0], x[:, 1]
+    sub = np.unique(np.concatenate([ref_index, [np.argmax(xs), np.argmin(xs),
+                                                np.argmax(ys), np.argmin(ys)]]))
     return min_width_2d(x[sub])
 
 
@@ -270,9 +290,6 @@ def _caliper_zone(points: np.ndarray, algorithm: str):
 
     centroid, scale, q = centre_and_scale(points)
     s, vt = principal_axes(q)
-    if s[0] == 0:
-        raise DegenerateGeometryError(
-            "points are all identical; a line needs at least 2 distinct points.")
     tol = rounding_tol(float(np.abs(q).max()))
     if s[1] <= _FLAT * s[0]:
         return _finish(points, centroid, scale, q, vt[1], None, tol, 0, algorithm,
@@ -328,7 +345,7 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
     algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
     if algorithm in ("hull", "rotating_calipers"):
         return _caliper_zone(points, algorithm)
-    fit = _zone(points, algorithm, "line")
+    fit = _zone(points, algorithm)
     if any("prove it global" in note for note in fit.notes):
         # The exhaustive hull search settles what the bound could not.
         return _caliper_zone(points, "rotating_calipers")
@@ -338,4 +355,4 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
 def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
-    return _zone(points, algorithm, "plane")
+    return _zone(points, algorithm)
