@@ -8,6 +8,7 @@ The top level holds the names most users need. Subpackages own one concern each:
 - :mod:`gmpc.stats`: intervals, tolerance factors, capability, acceptance decisions;
 - :mod:`gmpc.simulator`: the simulated CMM and its virtual parts;
 - :mod:`gmpc.separation`: three-probe straightness error separation (ADMsys);
+- :mod:`gmpc.reports`: plots, CSV tables and QIF 3.0 Results export;
 - :mod:`gmpc.errors`: the exception and warning hierarchy.
 """
 
@@ -82,6 +83,7 @@ __all__ = [
     "planning",
     "stats",
     "separation",
+    "reports",
     "plan_points",
     "PointPlan",
     "detection_probability",
@@ -104,6 +106,7 @@ __all__ = [
 # so they are imported on first use.
 _LAZY = {
     "separation": "gmpc.separation",
+    "reports": "gmpc.reports",
     "separate": "gmpc.separation",
     "SeparationResult": "gmpc.separation",
     "simulate_admsys": "gmpc.separation",
