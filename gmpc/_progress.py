@@ -25,8 +25,10 @@ class Progress:
 
     Parameters
     ----------
-    total : int
-        Units of work (runs, trials, statements, ...); at least 1.
+    total : int or None
+        Units of work (runs, trials, statements, ...); at least 1. None when the
+        total is not known in advance (a part program's steps): the line then shows
+        the count and the elapsed time, once the work has lasted about three seconds.
     label : str
         What is counted, shown at the start of the line.
     enabled : bool or None
@@ -42,9 +44,9 @@ class Progress:
     ...         bar.update(i + 1)
     """
 
-    def __init__(self, total: int, label: str = "progress", *, enabled: bool | None = None,
-                 stream: IO[str] | None = None) -> None:
-        self.total = max(int(total), 1)
+    def __init__(self, total: int | None, label: str = "progress", *,
+                 enabled: bool | None = None, stream: IO[str] | None = None) -> None:
+        self.total = None if total is None else max(int(total), 1)
         self.label = label
         self.stream = sys.stderr if stream is None else stream
         if enabled is None:
@@ -68,6 +70,16 @@ class Progress:
             return
         now = time.perf_counter()
         spent = now - self.t0
+        if self.total is None:
+            if not self.shown and not self.forced and spent < _MIN_PROJECTED:
+                return
+            self.shown = True
+            if now - self.last < _REDRAW:
+                return
+            self.last = now
+            self.stream.write(f"\r{self.label} {done} ... {spent:5.0f} s")
+            self.stream.flush()
+            return
         if not self.shown:
             projected = spent / done * self.total
             if not self.forced and (spent < _MIN_SPENT or projected < _MIN_PROJECTED):

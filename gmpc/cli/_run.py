@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from .._progress import Progress
 from ._common import dumps, echo_json
 
 
@@ -141,12 +142,19 @@ def run(program: str, part: str | None, answers: dict[str, float], seed: int | N
     def trace(event: dict) -> None:
         trace_file.write(dumps_line(event) + "\n")
 
+    # Long runs show a step counter on a terminal; messages clear it first.
+    bar = Progress(None, f"running {Path(program).name}: step")
+
+    def on_message(text: str) -> None:
+        bar.close()
+        click.echo(text, err=True)
+
     on_print(f"=== gmpc run {program} on {where} ===")
     try:
         result = run_program(prog, machine, answers=script, ask=ask,
                              max_steps=max_steps or DEFAULT_MAX_STEPS,
                              trace=trace if trace_file else None, on_print=on_print,
-                             on_message=lambda m: click.echo(m, err=True))
+                             on_message=on_message, progress=bar.update)
     except ProgramError as exc:
         partial = getattr(exc, "partial", None)
         on_print(f"=== RUN ABORTED at line {exc.line}: {exc.message} ===")
@@ -166,6 +174,7 @@ def run(program: str, part: str | None, answers: dict[str, float], seed: int | N
             _write(report_path, "\n".join(lines) + "\n")
         raise
     finally:
+        bar.close()
         if trace_file:
             trace_file.close()
     on_print(f"=== END OF PROGRAM: complete, {result.steps} steps ===")

@@ -151,6 +151,7 @@ class VM:
         self.report: list[str] = []
         self.messages: list[str] = []
         self.steps = 0
+        self.progress = None
         self.row = 0
         self.ins: Instruction | None = None
         self.settings: dict[str, Any] = {}
@@ -186,6 +187,7 @@ class VM:
         n = len(code)
         pc = 0
         trace = self.trace
+        progress = self.progress
         try:
             while pc < n:
                 ins = code[pc]
@@ -193,6 +195,8 @@ class VM:
                 self.steps += 1
                 if self.steps > self.max_steps:
                     self.step_limit()
+                if progress is not None and not self.steps & 255:
+                    progress(self.steps)
                 if trace is not None:
                     trace({"event": "stmt", "line": ins.stmt.line,
                            "text": self.program.source.line_text(ins.stmt.line).strip()})

@@ -349,7 +349,8 @@ def run_program(program: Program, machine: Machine, *,
                 max_steps: int = DEFAULT_MAX_STEPS,
                 trace: Callable[[dict], None] | None = None,
                 on_print: Callable[[str], None] | None = None,
-                on_message: Callable[[str], None] | None = None) -> ProgramResult:
+                on_message: Callable[[str], None] | None = None,
+                progress: Callable[[int], None] | None = None) -> ProgramResult:
     """Run a program on a machine.
 
     Parameters
@@ -371,6 +372,8 @@ def run_program(program: Program, machine: Machine, *,
         ``hit``, ``prompt``, ``print``, ``align``, ``jump``, ...
     on_print, on_message : callable, optional
         Receive each report line and each operator message as it is produced.
+    progress : callable, optional
+        Called with the number of steps done, every 256 steps (for a progress bar).
 
     Returns
     -------
@@ -402,6 +405,7 @@ def run_program(program: Program, machine: Machine, *,
         clean[key] = float(value)
     vm = VM(program, machine, answers=clean, ask=ask, max_steps=steps, trace=trace,
             on_print=on_print, on_message=on_message)
+    vm.progress = progress
     try:
         vm.run()
     except ProgramRuntimeError as err:

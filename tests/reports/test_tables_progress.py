@@ -106,3 +106,36 @@ def test_simulator_monte_carlo_uses_the_shared_bar(capsys):
     mc = sim.monte_carlo(lambda g: float(g.normal()), runs=5, rng=2, progress=True)
     assert mc.runs == 5
     assert "Monte Carlo 5/5" in capsys.readouterr().err
+
+
+def test_open_ended_progress_counts_after_three_seconds(monkeypatch):
+    # A part program's step count is not known in advance: the bar shows the count
+    # and the elapsed time, and only once the run has lasted about three seconds.
+    import io
+
+    import gmpc._progress as prog
+
+    clock = iter([0.0, 1.0, 3.5, 3.7, 9.0])
+    monkeypatch.setattr(prog.time, "perf_counter", lambda: next(clock))
+    out = io.StringIO()
+    bar = prog.Progress(None, "running p.avail: step", enabled=None, stream=out)
+    bar.allowed = True  # as on a terminal
+    bar.update(256)      # t = 1.0: too early
+    assert out.getvalue() == ""
+    bar.update(512)      # t = 3.5: shown
+    bar.update(768)      # t = 3.7: redrawn (>= 0.1 s later)
+    bar.close()
+    text = out.getvalue()
+    assert "running p.avail: step 512 ...     4 s" in text
+    assert "step 768" in text and text.endswith("\n")
+
+
+def test_run_program_reports_progress():
+    from gmpc.interpreter import parse, run_program
+    from gmpc.machine import DryRunMachine
+
+    seen = []
+    prog_text = "A.SC2 = CALCULATION/COPY; 0\nLOOP/TIMES; 600,1,1\n" \
+                "A.SC2 = CALCULATION/ADD; A.SC2,1\nENDOF/LOOP;\n"
+    res = run_program(parse(prog_text), DryRunMachine(), progress=seen.append)
+    assert seen and all(s % 256 == 0 for s in seen) and seen[-1] <= res.steps
