@@ -8,7 +8,9 @@ same zone, prints the table and writes it to docs/benchmarks.md.
 Baselines:
 
 * LP (HiGHS): ``scipy.optimize.linprog`` on the compact Chebyshev LP, minimise h over
-  (theta, h) subject to -h <= f_i - g_i theta <= h: the fastest LP route we found. For
+  (theta, h) subject to -h <= f_i - g_i theta <= h: the fastest LP route we found (the
+  faster of HiGHS's default and its interior-point method; at 1e6 the interior-point
+  method only, since the default did not finish in 10 minutes there). For
   roundness it is one LP linearised at the algebraic centre (the exact LP route solves
   two or three of them), so its time is a lower bound.
 * seed LP: the same problem in the seed's form (Eqs. 12, 15-17, with u_i, v_i and a_j+-),
@@ -57,7 +59,19 @@ def timed(func, slow: float = 1.0) -> float:
     return median_time(func, repeat=5, min_time=0.05, warmup=0)
 
 
-def compact_lp(g: np.ndarray, f: np.ndarray) -> float:
+def lp_time(g: np.ndarray, f: np.ndarray) -> float:
+    """The faster of HiGHS's default and its interior-point method on the compact LP.
+
+    At 1e6 points only the interior-point method runs: the default (dual simplex) did
+    not finish in 10 minutes there.
+    """
+    ipm = timed(lambda: compact_lp(g, f, "highs-ipm"))
+    if g.shape[0] > 100_000:
+        return ipm
+    return min(ipm, timed(lambda: compact_lp(g, f, "highs")))
+
+
+def compact_lp(g: np.ndarray, f: np.ndarray, method: str = "highs") -> float:
     import scipy.sparse as sp
     from scipy.optimize import linprog
 
@@ -69,7 +83,7 @@ def compact_lp(g: np.ndarray, f: np.ndarray) -> float:
     c = np.zeros(p + 1)
     c[-1] = 1.0
     res = linprog(c, A_ub=a, b_ub=b, bounds=[(None, None)] * p + [(0, None)],
-                  method="highs")
+                  method=method)
     return float(res.x[-1])
 
 
@@ -115,7 +129,7 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
     fit = gmpc.fit_circle(ring, method="minimum_zone")
     t_def = timed(lambda: gmpc.fit_circle(ring, method="minimum_zone"))
     g, f = kasa_linearised(ring)
-    t_lp = timed(lambda: compact_lp(g, f))
+    t_lp = lp_time(g, f)
     t_seed = None
     if n <= SEED_LP_MAX:
         from gmpc.geometry._minzone_lp import solve_seed_lp
@@ -137,7 +151,7 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
     fit = gmpc.fit_line(line_pts, method="minimum_zone")
     t_def = timed(lambda: gmpc.fit_line(line_pts, method="minimum_zone"))
     g = np.column_stack([np.ones(n), x])
-    t_lp = timed(lambda: compact_lp(g, z))
+    t_lp = lp_time(g, z)
     t_seed = None
     if n <= SEED_LP_MAX:
         t_seed = timed(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(z, step=step)))
@@ -160,7 +174,7 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
     fit = gmpc.fit_plane(plate, method="minimum_zone")
     t_def = timed(lambda: gmpc.fit_plane(plate, method="minimum_zone"))
     g = np.column_stack([np.ones(plate.shape[0]), plate[:, :2]])
-    t_lp = timed(lambda: compact_lp(g, plate[:, 2]))
+    t_lp = lp_time(g, plate[:, 2])
     t_seed = None
     if n <= SEED_LP_MAX:
         t_seed = timed(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(grid, step=b)))
@@ -195,8 +209,10 @@ in one run on {machine_line()}, BLAS pinned to one thread. Times are medians of 
 ratios rather than the absolute times.
 
 - *LP, HiGHS*: `scipy.optimize.linprog` on the compact Chebyshev LP (theta, h), the fastest
-  LP route; for roundness a single LP linearised at the algebraic centre, a lower bound
-  on the exact LP route (which repeats it until the contacts settle).
+  LP route: the faster of HiGHS's default and `highs-ipm` (at 1e6 `highs-ipm` alone; the
+  default dual simplex did not finish a roundness LP in 10 minutes there); for roundness
+  a single LP linearised at the algebraic centre, a lower bound on the exact LP route
+  (which repeats it until the contacts settle).
 - *seed LP*: the same LP in the seed's own form (Eqs. 12, 15-17), built by
   `gmpc.chebyshev_lp` and solved by `gmpc.solve_chebyshev_lp`; skipped above 1e4, where
   one solve took 71 s (straightness) and 253 s (flatness) at 1e5 on this machine.
