@@ -21,6 +21,7 @@ solves the seed's Chebyshev LP (HiGHS) in re-aligned frames for lines and planes
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -210,10 +211,12 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
                                np.abs(z[ref.index] - lower)) <= 4 * tol
         kappa = sharpness(x[ref.index[~is_up]], x[ref.index[is_up]])
         g = np.column_stack([np.ones(ref.index.shape[0]), x[ref.index]])
-        y = _dual_weights(g, ref.sign)
         condition = column_condition(np.column_stack([ref.sign[:, None] * g,
                                                       np.ones(g.shape[0])]))
-        alternation = (y is not None and bool(np.all(y > 1e-12)) and kappa > 1e-12)
+        alternation = kappa > 1e-12
+        if ref.index.size == d + 1:
+            y = _dual_weights(g, ref.sign)
+            alternation = alternation and y is not None and bool(np.all(y > 1e-12))
         if on_boundary.all() and not alternation:
             # Ties: the condition holds if it holds for the whole active set.
             top = spread_subset(np.flatnonzero(z >= upper - 4 * tol))
@@ -355,4 +358,60 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
 def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
-    return _zone(points, algorithm)
+    fit = _zone(points, algorithm)
+    if any("prove it global" in note for note in fit.notes):
+        # A thick point set: settle it by enumerating the hull's candidate zones.
+        better = _hull_zone_3d(points, algorithm)
+        if better is not None:
+            return better
+    return fit
+
+
+_MAX_HULL_EDGES = 600
+
+
+def _hull_zone_3d(points: np.ndarray, algorithm: str) -> PlaneFit | None:
+    """Exhaustive minimum width over facet-vertex and edge-edge candidates of the hull.
+
+    Returns None when the hull has more than _MAX_HULL_EDGES edges.
+    """
+    from scipy.spatial import ConvexHull
+
+    centroid, scale, q = centre_and_scale(points)
+    tol = rounding_tol(float(np.abs(q).max()))
+    hull = ConvexHull(q)
+    tri = hull.simplices
+    edges = np.unique(np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [0, 2]]]),
+                              axis=1), axis=0)
+    if edges.shape[0] > _MAX_HULL_EDGES:
+        return None
+    verts = q[hull.vertices]
+    dirs = q[edges[:, 1]] - q[edges[:, 0]]
+    a, b = np.triu_indices(edges.shape[0], 1)
+    cands = [hull.equations[:, :3]]
+    for i in range(0, a.size, 20000):
+        cands.append(np.cross(dirs[a[i:i + 20000]], dirs[b[i:i + 20000]]))
+    normals = np.vstack(cands)
+    length = np.linalg.norm(normals, axis=1)
+    normals = normals[length > 1e-12] / length[length > 1e-12, None]
+    best, best_n = math.inf, None
+    for i in range(0, normals.shape[0], 4096):
+        proj = verts @ normals[i:i + 4096].T
+        width = proj.max(axis=0) - proj.min(axis=0)
+        k = int(np.argmin(width))
+        if width[k] < best:
+            best, best_n = float(width[k]), normals[i + k]
+    basis, local = _to_frame(q, best_n)
+    z = local[:, -1]
+    top = spread_subset(np.flatnonzero(z >= z.max() - 4 * tol))
+    bot = spread_subset(np.flatnonzero(z <= z.min() + 4 * tol))
+    ref = Reference(np.concatenate([top, bot]),
+                    np.concatenate([np.ones(top.size), -np.ones(bot.size)]))
+    fit = _finish(points, centroid, scale, q, best_n, ref, tol, 0, algorithm,
+                  frame=(basis, local))
+    notes = tuple(n for n in fit.notes if "prove it global" not in n)
+    return dataclasses.replace(
+        fit, notes=notes,
+        algorithm=fit.algorithm + "; global by enumerating the hull's facet-vertex and "
+                                  "edge-edge zones")
+

@@ -53,6 +53,21 @@ def _edges(vor, reach: float, outward: float):
     return seg[keep], rp[keep]
 
 
+def _furthest_of_triangle(hp: np.ndarray):
+    """The farthest-point diagram of a triangle, which Qhull cannot build.
+
+    It is the circumcentre, with the three bisectors as unbounded ridges.
+    """
+    from types import SimpleNamespace
+
+    from ._minzone_circle import _circumcentre
+
+    return SimpleNamespace(
+        points=hp, vertices=_circumcentre(*hp)[None, :],
+        ridge_points=np.array([[0, 1], [1, 2], [0, 2]]),
+        ridge_vertices=[[-1, 0], [-1, 0], [-1, 0]])
+
+
 def _vertex_site(vor) -> np.ndarray:
     """One generating site of each Voronoi vertex."""
     rv = np.array(vor.ridge_vertices)
@@ -103,7 +118,8 @@ def voronoi_minimum_zone(q: np.ndarray):
         hull = ConvexHull(q)  # Step 1
         hv = hull.vertices
         hp = q[hv]
-        fvor = Voronoi(hp, furthest_site=True)  # Step 2
+        fvor = (_furthest_of_triangle(hp) if hp.shape[0] == 3
+                else Voronoi(hp, furthest_site=True))  # Step 2
         nvor = Voronoi(q)
     except QhullError as exc:
         raise DegenerateGeometryError(

@@ -143,6 +143,16 @@ def test_short_arc_minimum_zone_is_certified(rng):
     assert rel(fit.form_error, vor.form_error) <= 1e-12
 
 
+def test_voronoi_when_the_hull_is_a_triangle(rng):
+    # Three hull vertices: the farthest-point diagram is their circumcentre.
+    inner = ring(rng, 12, radius=2.0, noise=0.05)
+    pts = np.vstack([[[10.0, 0.0], [-5.0, 8.66], [-5.0, -8.66]], inner])
+    vor = gmpc.fit_circle(pts, method="minimum_zone", algorithm="voronoi")
+    assert rel(vor.form_error, brute_roundness(pts)) <= 1e-12
+    assert rel(vor.form_error, gmpc.fit_circle(pts, method="minimum_zone").form_error) \
+        <= 1e-12
+
+
 def test_three_points_have_zero_roundness():
     fit = gmpc.fit_circle([[1, 0], [0, 1], [-1, 0]], method="minimum_zone")
     assert fit.form_error <= 1e-15

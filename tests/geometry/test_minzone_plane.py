@@ -106,6 +106,17 @@ def test_deviations_are_signed_along_the_normal(rng):
         assert abs(c.deviation - (half if c.role == "upper" else -half)) <= 1e-13
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_thick_point_sets_are_settled_by_the_hull(seed):
+    # Not flatness data: a cloud as thick as it is wide, where the exchange can stop at
+    # a local minimum and the hull's candidate zones decide.
+    rng = np.random.default_rng(600 + seed)
+    pts = rng.normal(size=(14, 3))
+    fit = gmpc.fit_plane(pts, method="minimum_zone")
+    assert rel(fit.form_error, brute_flatness(pts)) <= 1e-12
+    assert fit.certified and not fit.notes
+
+
 # --- degenerate input ----------------------------------------------------------------
 
 def test_three_points_have_zero_flatness():
