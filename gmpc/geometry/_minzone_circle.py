@@ -197,7 +197,15 @@ def _mz_subset(q: np.ndarray, c: np.ndarray, ref: Reference | None, tol: float,
                         "the points do not determine a minimum zone circle (too few "
                         "distinct directions from the centre)."
                     )
-            theta, _, ref, it = chebyshev_exchange(g, r, ref, tol=tol)
+            try:
+                theta, _, ref, it = chebyshev_exchange(g, r, ref, tol=tol)
+            except ConvergenceError:
+                # Near-degenerate references (a short, flat arc) can make the
+                # exchange cycle; the LP settles the same linearised problem.
+                from ._minzone_lp import solve_seed_lp
+
+                theta, _, active, signs, _ = solve_seed_lp(g, r)
+                ref, it = Reference(active, signs), 1
         total += it
         new_c = _exact_centre(q, ref, c + theta[1:])
         key = tuple(sorted(zip(ref.index.tolist(), ref.sign.tolist(), strict=True)))

@@ -126,8 +126,15 @@ def solve_on_working_set(rows, resid, working: np.ndarray, ref: Reference, *,
     for passes in range(1, 200):
         pos = np.searchsorted(working, ref.index)
         gw, fw = rows(working)
-        theta, h, sub_ref, it = chebyshev_exchange(gw, fw, Reference(pos, ref.sign),
-                                                   tol=tol)
+        try:
+            theta, h, sub_ref, it = chebyshev_exchange(gw, fw, Reference(pos, ref.sign),
+                                                       tol=tol)
+        except ConvergenceError:
+            # Cycling on a near-degenerate reference: HiGHS settles the working set.
+            from ._minzone_lp import solve_seed_lp
+
+            theta, h, active, signs, _ = solve_seed_lp(gw, fw)
+            sub_ref, it = Reference(active, signs), 1
         total += it
         ref = Reference(working[sub_ref.index], sub_ref.sign)
         d = np.abs(resid(theta)) - h

@@ -143,6 +143,18 @@ def test_short_arc_minimum_zone_is_certified(rng):
     assert rel(fit.form_error, vor.form_error) <= 1e-12
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_very_short_flat_arc(seed):
+    # 11 degrees of arc with noise of a third of the sagitta: nearly a line, where the
+    # reference sets are nearly degenerate.
+    rng = np.random.default_rng(700 + seed)
+    pts = ring(rng, 300, noise=0.02, arc=0.2) + rng.normal(size=2) * 100
+    fit = gmpc.fit_circle(pts, method="minimum_zone")
+    vor = gmpc.fit_circle(pts, method="minimum_zone", algorithm="voronoi")
+    assert rel(fit.form_error, vor.form_error) <= 1e-12
+    assert fit.certified
+
+
 def test_voronoi_when_the_hull_is_a_triangle(rng):
     # Three hull vertices: the farthest-point diagram is their circumcentre.
     inner = ring(rng, 12, radius=2.0, noise=0.05)
