@@ -85,19 +85,37 @@ def _run_highs(args: dict[str, Any], g: np.ndarray, f: np.ndarray):
     active = active[marg[active] > 1e-12 * max(float(marg.max()), 1e-300)]
     dev = f - g @ theta
     signs = np.where(dev[active] >= 0, 1.0, -1.0)
-    return theta, float(x[0]), active, signs, res
+    h = float(x[0])
+    if active.shape[0] == p + 1 and is_dual_feasible(g[active], signs):
+        # Polish: HiGHS solves to a feasibility tolerance of about 1e-7; the levelled
+        # equations at its reference give h and the parameters exactly.
+        a = np.column_stack([signs[:, None] * g[active], np.ones(p + 1)])
+        sol = np.linalg.solve(a, signs * f[active])
+        theta, h = sol[:-1], float(sol[-1])
+    return theta, h, active, signs, res
 
 
 def solve_seed_lp(g: np.ndarray, f: np.ndarray):
     """Solve the seed's LP with HiGHS; returns (theta, h, contacts, signs, raw result).
 
+    The first column of `g` must be the constant 1 (the offset a0). theta and h are
+    recomputed exactly from the levelled equations at the contacts.
+
     `contacts` are the points whose constraint -h + u_i + v_i <= 0 carries a non-zero
     dual value (the reference set of the optimum), `signs` the signs of their deviations.
     """
-    c, a_ub, b_ub, a_eq, b_eq, bounds = seed_lp_arrays(g, f)
+    # HiGHS's tolerances are absolute (about 1e-7): scale the data to a unit range so
+    # that they act relative to the zone, then scale the answer back.
+    shift = float(np.median(f)) if f.size else 0.0
+    span = float(np.ptp(f)) or 1.0
+    fs = (f - shift) / span
+    c, a_ub, b_ub, a_eq, b_eq, bounds = seed_lp_arrays(g, fs)
     args = {"c": c, "A_ub": a_ub, "b_ub": b_ub, "A_eq": a_eq, "b_eq": b_eq,
             "bounds": bounds}
-    return _run_highs(args, g, f)
+    theta, h, active, signs, res = _run_highs(args, g, fs)
+    theta = theta * span
+    theta[0] += shift
+    return theta, h * span, active, signs, res
 
 
 @result
@@ -295,18 +313,11 @@ def solve_chebyshev_lp(lp: ChebyshevLP) -> ChebyshevLPFit:
         raise InvalidInputError(
             f"lp must be the ChebyshevLP of chebyshev_lp(), got {type(lp).__name__}."
         )
-    p = lp.n_parameters
     f = lp.b_eq
     g = np.column_stack([np.ones(f.shape[0]), lp.coordinates])
-    theta, solver_h, active, signs, res = _run_highs(lp.linprog_args(), g, f)
+    theta, h, active, signs, res = _run_highs(lp.linprog_args(), g, f)
+    solver_h = float(res.x[0])
     dev = f - g @ theta
-    h = solver_h
-    if active.shape[0] == p + 1 and is_dual_feasible(g[active], signs):
-        # Polish: the levelled equations at the reference give h and a exactly.
-        a = np.column_stack([signs[:, None] * g[active], np.ones(p + 1)])
-        sol = np.linalg.solve(a, signs * f[active])
-        theta, h = sol[:-1], float(sol[-1])
-        dev = f - g @ theta
     slope2 = float(theta[1:] @ theta[1:])
     contacts = tuple(Contact(index=int(i), role="upper" if s > 0 else "lower",
                              deviation=float(dev[i])) for i, s in zip(active, signs,
