@@ -73,6 +73,16 @@ def test_algorithms_agree_and_beat_least_squares(rng, n):
     assert ex.certified and not ex.notes
 
 
+def test_lp_on_a_very_thin_plate(rng):
+    # Width 1e-4 of the extent, far from the origin: HiGHS's absolute tolerance (1e-7)
+    # would blur the contacts without the rescaling of the LP route.
+    pts = (rng.normal(size=(200, 3)) * [1.0, 0.1, 1e-4]) @ rotation3(rng).T + [40, -25, 60]
+    ex = gmpc.fit_plane(pts, method="minimum_zone")
+    lp = gmpc.fit_plane(pts, method="minimum_zone", algorithm="lp")
+    assert rel(ex.form_error, lp.form_error) <= 1e-12
+    assert ex.certified and lp.certified
+
+
 def test_rigid_motion_leaves_the_zone_unchanged(rng):
     pts = _plate(rng, 400)
     base = gmpc.fit_plane(pts, method="minimum_zone")
