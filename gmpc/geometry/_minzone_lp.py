@@ -104,18 +104,24 @@ def solve_seed_lp(g: np.ndarray, f: np.ndarray):
     `contacts` are the points whose constraint -h + u_i + v_i <= 0 carries a non-zero
     dual value (the reference set of the optimum), `signs` the signs of their deviations.
     """
-    # HiGHS's tolerances are absolute (about 1e-7): scale the data to a unit range so
-    # that they act relative to the zone, then scale the answer back.
-    shift = float(np.median(f)) if f.size else 0.0
-    span = float(np.ptp(f)) or 1.0
-    fs = (f - shift) / span
-    c, a_ub, b_ub, a_eq, b_eq, bounds = seed_lp_arrays(g, fs)
+    c, a_ub, b_ub, a_eq, b_eq, bounds = seed_lp_arrays(g, f)
     args = {"c": c, "A_ub": a_ub, "b_ub": b_ub, "A_eq": a_eq, "b_eq": b_eq,
             "bounds": bounds}
+    return _run_scaled(args, g, f)[:5]
+
+
+def _run_scaled(args: dict[str, Any], g: np.ndarray, f: np.ndarray):
+    """`_run_highs` on heights shifted and scaled to a unit range, answer scaled back."""
+    # HiGHS's tolerances are absolute (about 1e-7): a unit range makes them act
+    # relative to the zone. The LP is the same up to that change of variables.
+    shift = float(np.median(f))
+    span = float(np.ptp(f)) or 1.0
+    fs = (f - shift) / span
+    args = dict(args, b_eq=fs)
     theta, h, active, signs, res = _run_highs(args, g, fs)
     theta = theta * span
     theta[0] += shift
-    return theta, h * span, active, signs, res
+    return theta, h * span, active, signs, res, span
 
 
 @result
@@ -266,8 +272,9 @@ class ChebyshevLPFit(Result):
     grid_contacts : tuple of tuple of int
         The (s,) or (s, t) position of each contact in the data.
     solver_h : float
-        h as returned by HiGHS (within its feasibility tolerance, about 1e-7 absolute);
-        `h` itself is recomputed exactly from the levelled equations at the contacts.
+        h as returned by HiGHS (within its feasibility tolerance, about 1e-7 of the
+        range of z, which the solver is given scaled to 1); `h` itself is recomputed
+        exactly from the levelled equations at the contacts.
     solver : str
         ``"scipy.optimize.linprog (HiGHS)"``.
     iterations : int
@@ -301,6 +308,13 @@ def solve_chebyshev_lp(lp: ChebyshevLP) -> ChebyshevLPFit:
         h, the line or plane parameters, the form error 2h, and the contacts. As the
         seed remarks, the optimum touches 3 points for straightness and 4 for flatness.
 
+    Notes
+    -----
+    HiGHS receives the seed's matrices with the heights shifted and scaled to a unit
+    range (the same LP after a change of variables), since its tolerances are
+    absolute; h and the parameters are then recomputed from the levelled equations
+    at the contacts it found.
+
     Examples
     --------
     >>> import gmpc
@@ -315,8 +329,8 @@ def solve_chebyshev_lp(lp: ChebyshevLP) -> ChebyshevLPFit:
         )
     f = lp.b_eq
     g = np.column_stack([np.ones(f.shape[0]), lp.coordinates])
-    theta, h, active, signs, res = _run_highs(lp.linprog_args(), g, f)
-    solver_h = float(res.x[0])
+    theta, h, active, signs, res, span = _run_scaled(lp.linprog_args(), g, f)
+    solver_h = float(res.x[0]) * span
     dev = f - g @ theta
     slope2 = float(theta[1:] @ theta[1:])
     contacts = tuple(Contact(index=int(i), role="upper" if s > 0 else "lower",

@@ -79,6 +79,17 @@ def test_straightness_touches_three_points(rng):
     np.testing.assert_allclose(fit.deviations, e, rtol=0, atol=1e-12)
 
 
+def test_micrometre_zones_in_millimetres(rng):
+    # A 2 um zone on a 10 mm offset: far below HiGHS's absolute 1e-7 unless scaled.
+    h = 1e-3
+    e = rng.uniform(-0.9 * h, 0.9 * h, 41)
+    e[[3, 20, 37]] = [-h, h, -h]
+    z = 10.0 + 1e-4 * np.arange(41) + e
+    fit = gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(z, step=0.5))
+    assert rel(fit.h, h) <= 1e-12
+    assert sorted(g[0] for g in fit.grid_contacts) == [3, 20, 37]
+
+
 def test_flatness_touches_four_points(rng):
     h = 0.05
     m, n, b = 6, 5, 10.0
