@@ -37,13 +37,14 @@ from ._minzone_core import (
     Reference,
     chebyshev_exchange,
     extreme_indices,
+    fast_axes,
     is_dual_feasible,
     origin_in_hull,
     rounding_tol,
     sharpness,
     spread_subset,
 )
-from ._numerics import arc_coverage, centre_and_scale, column_condition, principal_axes
+from ._numerics import arc_coverage, centre_and_scale, column_condition
 from ._results import CircleFit, SphereFit
 
 __all__ = [
@@ -73,7 +74,7 @@ class _Plane:
         else:
             self.uv, self.origin, self.e1, self.e2, self.normal = project_to_plane(points)
         self.centroid, self.scale, self.q = centre_and_scale(self.uv)
-        s, _ = principal_axes(self.q)
+        s, _ = fast_axes(self.q)
         if s[1] <= _FLAT * s[0]:
             raise DegenerateGeometryError(
                 "points are collinear; a circle needs points that are not all on one line."
@@ -388,7 +389,7 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
 def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:
     """The smallest sphere containing every point (Welzl on a working set)."""
     centroid, scale, q = centre_and_scale(points)
-    s, _ = principal_axes(q)
+    s, _ = fast_axes(q)
     if s[1] <= _FLAT * s[0]:
         raise DegenerateGeometryError(
             "points are collinear; a sphere needs points that are not all on one line."

@@ -31,6 +31,7 @@ __all__ = [
     "origin_in_hull",
     "min_width_2d",
     "extreme_indices",
+    "fast_axes",
 ]
 
 
@@ -235,6 +236,23 @@ def min_width_2d(pts: np.ndarray) -> float:
 def rounding_tol(scale: float, n_terms: int = 8) -> float:
     """Rounding allowance for deviations of coordinates of size `scale`."""
     return n_terms * 16.0 * EPS * max(scale, math.ldexp(1.0, -1000))
+
+
+def fast_axes(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Singular values and right singular vectors of centred `q`, cheaply.
+
+    The d x d Gram matrix gives them in one pass over the data, but squares the
+    condition: when the smallest ratio is near its resolution (nearly collinear or
+    coplanar data), the thin QR of `principal_axes` decides instead.
+    """
+    w, v = np.linalg.eigh(q.T @ q)
+    w, v = w[::-1], v[:, ::-1]
+    s = np.sqrt(np.maximum(w, 0.0))
+    if s[-1] <= 1e-6 * s[0]:
+        from ._numerics import principal_axes
+
+        return principal_axes(q)
+    return s, v.T
 
 
 def spread_subset(index: np.ndarray, cap: int = 64) -> np.ndarray:

@@ -33,6 +33,7 @@ from ._minzone_core import (
     Reference,
     _dual_weights,
     extreme_indices,
+    fast_axes,
     is_dual_feasible,
     min_width_2d,
     rounding_tol,
@@ -46,7 +47,6 @@ from ._numerics import (
     column_condition,
     orient_along,
     orient_largest_positive,
-    principal_axes,
 )
 from ._results import LineFit, PlaneFit
 
@@ -157,7 +157,7 @@ def _zone(points: np.ndarray, algorithm: str):
     """Minimum zone of 2-D (lines) or 3-D (planes) points in scaled coordinates."""
     n, d = points.shape
     centroid, scale, q = centre_and_scale(points)
-    s, vt = principal_axes(q)
+    s, vt = fast_axes(q)
     # (The registry has already rejected sets of identical points.)
     if d == 3 and s[1] <= _FLAT * s[0]:
         raise DegenerateGeometryError(
@@ -292,7 +292,7 @@ def _caliper_zone(points: np.ndarray, algorithm: str):
     from scipy.spatial import ConvexHull, QhullError
 
     centroid, scale, q = centre_and_scale(points)
-    s, vt = principal_axes(q)
+    s, vt = fast_axes(q)
     tol = rounding_tol(float(np.abs(q).max()))
     if s[1] <= _FLAT * s[0]:
         return _finish(points, centroid, scale, q, vt[1], None, tol, 0, algorithm,
