@@ -31,6 +31,7 @@ __all__ = [
     "origin_in_hull",
     "min_width_2d",
     "extreme_indices",
+    "fast_axes",
 ]
 
 
@@ -126,8 +127,15 @@ def solve_on_working_set(rows, resid, working: np.ndarray, ref: Reference, *,
     for passes in range(1, 200):
         pos = np.searchsorted(working, ref.index)
         gw, fw = rows(working)
-        theta, h, sub_ref, it = chebyshev_exchange(gw, fw, Reference(pos, ref.sign),
-                                                   tol=tol)
+        try:
+            theta, h, sub_ref, it = chebyshev_exchange(gw, fw, Reference(pos, ref.sign),
+                                                       tol=tol)
+        except ConvergenceError:
+            # Cycling on a near-degenerate reference: HiGHS settles the working set.
+            from ._minzone_lp import solve_seed_lp
+
+            theta, h, active, signs, _ = solve_seed_lp(gw, fw)
+            sub_ref, it = Reference(active, signs), 1
         total += it
         ref = Reference(working[sub_ref.index], sub_ref.sign)
         d = np.abs(resid(theta)) - h
@@ -228,6 +236,23 @@ def min_width_2d(pts: np.ndarray) -> float:
 def rounding_tol(scale: float, n_terms: int = 8) -> float:
     """Rounding allowance for deviations of coordinates of size `scale`."""
     return n_terms * 16.0 * EPS * max(scale, math.ldexp(1.0, -1000))
+
+
+def fast_axes(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Singular values and right singular vectors of centred `q`, cheaply.
+
+    The d x d Gram matrix gives them in one pass over the data, but squares the
+    condition: when the smallest ratio is near its resolution (nearly collinear or
+    coplanar data), the thin QR of `principal_axes` decides instead.
+    """
+    w, v = np.linalg.eigh(q.T @ q)
+    w, v = w[::-1], v[:, ::-1]
+    s = np.sqrt(np.maximum(w, 0.0))
+    if s[-1] <= 1e-6 * s[0]:
+        from ._numerics import principal_axes
+
+        return principal_axes(q)
+    return s, v.T
 
 
 def spread_subset(index: np.ndarray, cap: int = 64) -> np.ndarray:
