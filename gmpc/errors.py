@@ -95,6 +95,13 @@ class ProgramError(GmpcError):
         The program file.
     code : str, optional
         A stable diagnostic code such as ``E0101``.
+
+    Attributes
+    ----------
+    diagnostics : tuple
+        Every diagnostic found when a check stops a program (the first is this one).
+    partial : object or None
+        For a run that failed, the incomplete result, for diagnosis only.
     """
 
     def __init__(
@@ -114,6 +121,8 @@ class ProgramError(GmpcError):
         self.source_line = source_line
         self.path = path
         self.code = code
+        self.diagnostics: tuple = ()
+        self.partial: object = None
 
     def __str__(self) -> str:
         where = ""

@@ -29,7 +29,8 @@ def _parse_columns(text: str | None) -> tuple[int, ...] | None:
 
 
 def _fmt_vec(v) -> str:
-    return "  ".join(f"{x: .10f}" for x in np.asarray(v))
+    # Adding 0.0 turns -0.0 into 0.0, so tiny negatives do not print as "-0.0000".
+    return "  ".join(f"{float(np.round(x, 10)) + 0.0: .10f}" for x in np.asarray(v))
 
 
 def format_fit(feature: str, fit) -> str:

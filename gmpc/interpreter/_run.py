@@ -101,7 +101,7 @@ def parse(text: str, *, path: str | None = None, dialect: str = "avail") -> Prog
                 f"{errors[0].message} (and {more} more error{'s' if more > 1 else ''})",
                 line=err.line, column=err.column, source_line=err.source_line,
                 path=err.path, code=err.code)
-        err.diagnostics = tuple(errors)  # type: ignore[attr-defined]
+        err.diagnostics = tuple(errors)
         raise err
     return Program(source, statements, code, tuple(diags), info["prompts"],
                    info["main_loop_line"], name)
@@ -409,6 +409,6 @@ def run_program(program: Program, machine: Machine, *,
     try:
         vm.run()
     except ProgramRuntimeError as err:
-        err.partial = _result(vm, complete=False, error=err)  # type: ignore[attr-defined]
+        err.partial = _result(vm, complete=False, error=err)
         raise
     return _result(vm, complete=True, error=None)
