@@ -85,11 +85,21 @@ def _run_highs(args: dict[str, Any], g: np.ndarray, f: np.ndarray):
     active = active[marg[active] > 1e-12 * max(float(marg.max()), 1e-300)]
     dev = f - g @ theta
     signs = np.where(dev[active] >= 0, 1.0, -1.0)
-    return theta, float(x[0]), active, signs, res
+    h = float(x[0])
+    if active.shape[0] == p + 1 and is_dual_feasible(g[active], signs):
+        # Polish: HiGHS solves to a feasibility tolerance of about 1e-7; the levelled
+        # equations at its reference give h and the parameters exactly.
+        a = np.column_stack([signs[:, None] * g[active], np.ones(p + 1)])
+        sol = np.linalg.solve(a, signs * f[active])
+        theta, h = sol[:-1], float(sol[-1])
+    return theta, h, active, signs, res
 
 
 def solve_seed_lp(g: np.ndarray, f: np.ndarray):
     """Solve the seed's LP with HiGHS; returns (theta, h, contacts, signs, raw result).
+
+    The first column of `g` must be the constant 1 (the offset a0). theta and h are
+    recomputed exactly from the levelled equations at the contacts.
 
     `contacts` are the points whose constraint -h + u_i + v_i <= 0 carries a non-zero
     dual value (the reference set of the optimum), `signs` the signs of their deviations.
@@ -97,7 +107,21 @@ def solve_seed_lp(g: np.ndarray, f: np.ndarray):
     c, a_ub, b_ub, a_eq, b_eq, bounds = seed_lp_arrays(g, f)
     args = {"c": c, "A_ub": a_ub, "b_ub": b_ub, "A_eq": a_eq, "b_eq": b_eq,
             "bounds": bounds}
-    return _run_highs(args, g, f)
+    return _run_scaled(args, g, f)[:5]
+
+
+def _run_scaled(args: dict[str, Any], g: np.ndarray, f: np.ndarray):
+    """`_run_highs` on heights shifted and scaled to a unit range, answer scaled back."""
+    # HiGHS's tolerances are absolute (about 1e-7): a unit range makes them act
+    # relative to the zone. The LP is the same up to that change of variables.
+    shift = float(np.median(f))
+    span = float(np.ptp(f)) or 1.0
+    fs = (f - shift) / span
+    args = dict(args, b_eq=fs)
+    theta, h, active, signs, res = _run_highs(args, g, fs)
+    theta = theta * span
+    theta[0] += shift
+    return theta, h * span, active, signs, res, span
 
 
 @result
@@ -248,8 +272,9 @@ class ChebyshevLPFit(Result):
     grid_contacts : tuple of tuple of int
         The (s,) or (s, t) position of each contact in the data.
     solver_h : float
-        h as returned by HiGHS (within its feasibility tolerance, about 1e-7 absolute);
-        `h` itself is recomputed exactly from the levelled equations at the contacts.
+        h as returned by HiGHS (within its feasibility tolerance, about 1e-7 of the
+        range of z, which the solver is given scaled to 1); `h` itself is recomputed
+        exactly from the levelled equations at the contacts.
     solver : str
         ``"scipy.optimize.linprog (HiGHS)"``.
     iterations : int
@@ -283,6 +308,13 @@ def solve_chebyshev_lp(lp: ChebyshevLP) -> ChebyshevLPFit:
         h, the line or plane parameters, the form error 2h, and the contacts. As the
         seed remarks, the optimum touches 3 points for straightness and 4 for flatness.
 
+    Notes
+    -----
+    HiGHS receives the seed's matrices with the heights shifted and scaled to a unit
+    range (the same LP after a change of variables), since its tolerances are
+    absolute; h and the parameters are then recomputed from the levelled equations
+    at the contacts it found.
+
     Examples
     --------
     >>> import gmpc
@@ -295,18 +327,11 @@ def solve_chebyshev_lp(lp: ChebyshevLP) -> ChebyshevLPFit:
         raise InvalidInputError(
             f"lp must be the ChebyshevLP of chebyshev_lp(), got {type(lp).__name__}."
         )
-    p = lp.n_parameters
     f = lp.b_eq
     g = np.column_stack([np.ones(f.shape[0]), lp.coordinates])
-    theta, solver_h, active, signs, res = _run_highs(lp.linprog_args(), g, f)
+    theta, h, active, signs, res, span = _run_scaled(lp.linprog_args(), g, f)
+    solver_h = float(res.x[0]) * span
     dev = f - g @ theta
-    h = solver_h
-    if active.shape[0] == p + 1 and is_dual_feasible(g[active], signs):
-        # Polish: the levelled equations at the reference give h and a exactly.
-        a = np.column_stack([signs[:, None] * g[active], np.ones(p + 1)])
-        sol = np.linalg.solve(a, signs * f[active])
-        theta, h = sol[:-1], float(sol[-1])
-        dev = f - g @ theta
     slope2 = float(theta[1:] @ theta[1:])
     contacts = tuple(Contact(index=int(i), role="upper" if s > 0 else "lower",
                              deviation=float(dev[i])) for i, s in zip(active, signs,

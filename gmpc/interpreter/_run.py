@@ -101,7 +101,7 @@ def parse(text: str, *, path: str | None = None, dialect: str = "avail") -> Prog
                 f"{errors[0].message} (and {more} more error{'s' if more > 1 else ''})",
                 line=err.line, column=err.column, source_line=err.source_line,
                 path=err.path, code=err.code)
-        err.diagnostics = tuple(errors)  # type: ignore[attr-defined]
+        err.diagnostics = tuple(errors)
         raise err
     return Program(source, statements, code, tuple(diags), info["prompts"],
                    info["main_loop_line"], name)
@@ -349,7 +349,8 @@ def run_program(program: Program, machine: Machine, *,
                 max_steps: int = DEFAULT_MAX_STEPS,
                 trace: Callable[[dict], None] | None = None,
                 on_print: Callable[[str], None] | None = None,
-                on_message: Callable[[str], None] | None = None) -> ProgramResult:
+                on_message: Callable[[str], None] | None = None,
+                progress: Callable[[int], None] | None = None) -> ProgramResult:
     """Run a program on a machine.
 
     Parameters
@@ -371,6 +372,8 @@ def run_program(program: Program, machine: Machine, *,
         ``hit``, ``prompt``, ``print``, ``align``, ``jump``, ...
     on_print, on_message : callable, optional
         Receive each report line and each operator message as it is produced.
+    progress : callable, optional
+        Called with the number of steps done, every 256 steps (for a progress bar).
 
     Returns
     -------
@@ -402,9 +405,10 @@ def run_program(program: Program, machine: Machine, *,
         clean[key] = float(value)
     vm = VM(program, machine, answers=clean, ask=ask, max_steps=steps, trace=trace,
             on_print=on_print, on_message=on_message)
+    vm.progress = progress
     try:
         vm.run()
     except ProgramRuntimeError as err:
-        err.partial = _result(vm, complete=False, error=err)  # type: ignore[attr-defined]
+        err.partial = _result(vm, complete=False, error=err)
         raise
     return _result(vm, complete=True, error=None)
