@@ -14,18 +14,16 @@ from __future__ import annotations
 import copy
 import math
 import re
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+# The located TOML reader of the run file also reads the design file's own tables,
+# so that both report bad keys the same way.
+from .._config import Table, load_toml
 from ..errors import ConfigError, InvalidInputError
-
-# The simulator's located TOML reader is the one the run file uses; the design file's
-# own tables are read with it so that both report bad keys the same way.
-from ..simulator._config import Table
 
 __all__ = ["Design", "InspectFeature", "Characteristic", "DefectSpec", "Dist", "Lobe",
            "SurfaceProcess", "LotSpec", "read_design", "design_from_dict"]
@@ -287,12 +285,7 @@ def read_design(path: str | Path) -> Design:
     p = Path(path)
     if not p.is_file():
         raise ConfigError("no such design file.", path=str(path))
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"is not valid TOML ({exc}).", path=str(p)) from None
-    except UnicodeDecodeError:
-        raise ConfigError("is not UTF-8 text.", path=str(p)) from None
+    data = load_toml(p)
     return design_from_dict(data, path=p)
 
 

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .._config import Table
 from ..errors import MachineError
-from ._config import Table
 from ._form import Form, read_form
 from ._sweep import cone_band, plane_band, sphere_band, swept_triangles
 

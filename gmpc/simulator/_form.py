@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._config import Table
+from .._config import Table
 
 __all__ = ["Lobe", "Defect", "Form", "read_form", "PROFILES"]
 

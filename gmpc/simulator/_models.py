@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._config import Table
 from ..errors import InvalidInputError, MachineError
-from ._config import Table
 
 __all__ = [
     "ProbeModel",

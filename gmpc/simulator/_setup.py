@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -12,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
+from .._config import Table, load_toml
 from ..errors import ConfigError, InvalidInputError
-from ._config import Table
 from ._features import (
     BLOCK_FACES,
     Block,
@@ -190,12 +189,7 @@ def load_setup(path: str | Path, *, seed: int | None = None) -> Setup:
         if isinstance(path, str) and "/" not in path and not path.endswith(".toml"):
             hint = f" (shipped parts: {', '.join(example_parts())})"
         raise ConfigError(f"no such run file{hint}.", path=str(path))
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"is not valid TOML ({exc}).", path=str(p)) from None
-    except UnicodeDecodeError:
-        raise ConfigError("is not UTF-8 text.", path=str(p)) from None
+    data = load_toml(p)
     return setup_from_dict(data, seed=seed, path=p)
 
 

@@ -1,4 +1,4 @@
-"""Reading the run file: typed, located access to a parsed TOML table.
+"""Reading run and design files: typed, located access to a parsed TOML table.
 
 Every value a user can get wrong is read through :class:`Table`, which knows the file
 and the dotted key, so that each bad value becomes one :class:`~gmpc.errors.ConfigError`
@@ -16,14 +16,26 @@ from __future__ import annotations
 import difflib
 import math
 import numbers
+import tomllib
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
+from .errors import ConfigError
 
 __all__ = ["Table", "MISSING", "ordinal"]
+
+
+def load_toml(path: Path) -> dict:
+    """Parse a TOML file, turning every failure into a ConfigError that names it."""
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"is not valid TOML ({exc}).", path=str(path)) from None
+    except UnicodeDecodeError:
+        raise ConfigError("is not UTF-8 text.", path=str(path)) from None
 
 
 class _Missing:
