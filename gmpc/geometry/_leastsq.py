@@ -278,25 +278,52 @@ class _Radial:
         g[d] = -float(r.sum())
         return r, a, g
 
+    def polish(self, x: np.ndarray):
+        """One Gauss-Newton step from `x`, with residuals updated linearly.
+
+        Used in the input's own units after the scaled solve: mapping the solution
+        back rounds it once more, and this step (of rounding size) removes that.
+        """
+        r, u = self._units(x)
+        d = self.d
+        a = np.empty((d + 1, d + 1))
+        g = np.empty(d + 1)
+        for i in range(d):
+            for j in range(i, d):
+                a[i, j] = a[j, i] = float(u[i] @ u[j])
+            a[i, d] = a[d, i] = float(u[i].sum())
+            g[i] = -float(u[i] @ r)
+        a[d, d] = self.n
+        g[d] = -float(r.sum())
+        try:
+            step = np.linalg.solve(a, -g)
+        except np.linalg.LinAlgError:
+            return x, r, a, g
+        # r(x + step) = r - u . step_c - step_R to first order; the step is tiny.
+        for i in range(d):
+            r -= u[i] * step[i]
+        r -= step[d]
+        g = g + a @ step
+        return x + step, r, a, g
+
     def jacobian(self, x: np.ndarray) -> np.ndarray:
         _, u = self._units(x)
         return np.column_stack([-uk for uk in u] + [-np.ones(self.n)])
 
 
-def _radial_fit(centroid: np.ndarray, scale: float, cols: list[np.ndarray], *, what: str):
+def _radial_fit(centroid: np.ndarray, scale: float, cols: list[np.ndarray],
+                points: np.ndarray, *, what: str):
     """Least-squares circle (2 columns) or sphere (3 columns) of centred, scaled data.
 
-    Returns (centre, radius, residuals, A, g, iterations, scale) in input units,
-    where A and g are J^T J and J^T r at the solution.
+    Returns (centre, radius, residuals, A, g, iterations, scale, x) in input units,
+    where A and g are J^T J and J^T r at the solution and x the scaled solution.
     """
     model = _Radial(cols)
     x, r, a, g, iters = gauss_newton(model, _kasa(cols), jac=model.jacobian, what=what)
-    centre = centroid + scale * x[:-1]
-    radius = float(scale * x[-1])
-    resid = scale * r
-    # Residuals scale with the data; the centre and radius columns of J do not.
-    g = scale * g
-    return centre, radius, resid, a, g, iters, scale, x
+    start = np.concatenate([centroid + scale * x[:-1], [scale * x[-1]]])
+    raw = _Radial([np.ascontiguousarray(points[:, k]) for k in range(points.shape[1])])
+    final, resid, a, g = raw.polish(start)
+    return final[:-1], float(final[-1]), resid, a, g, iters, scale, x
 
 
 def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
@@ -311,7 +338,7 @@ def circle2d_core(uv: np.ndarray, *, what: str = "circle fit"):
         raise DegenerateGeometryError(
             "points are collinear; a circle needs points that are not all on one line."
         )
-    centre, radius, resid, a, g, iters, scale, x = _radial_fit(centroid, scale, cols,
+    centre, radius, resid, a, g, iters, scale, x = _radial_fit(centroid, scale, cols, uv,
                                                                what=what)
     angles = np.arctan2(cols[1] - x[1], cols[0] - x[0])
     return centre, radius, resid, a, g, iters, scale, angles
@@ -379,7 +406,7 @@ def sphere_least_squares(points: np.ndarray) -> SphereFit:
             "points are coplanar; a sphere needs points that do not all lie in one plane."
         )
     centre, radius, resid, a, g, iters, scale, _ = _radial_fit(centroid, scale, cols,
-                                                               what="sphere fit")
+                                                               points, what="sphere fit")
     return SphereFit(
         method="least_squares",
         algorithm="gauss-newton",
