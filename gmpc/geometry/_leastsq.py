@@ -264,8 +264,8 @@ class _Radial:
         rho -= x[-1]
         return rho, diffs
 
-    def __call__(self, x: np.ndarray):
-        r, u = self._units(x)
+    def _normal(self, r: np.ndarray, u: list[np.ndarray]):
+        """A = J^T J and g = J^T r for J = [-u, -1], from dot products of columns."""
         d = self.d
         a = np.empty((d + 1, d + 1))
         g = np.empty(d + 1)
@@ -276,6 +276,11 @@ class _Radial:
             g[i] = -float(u[i] @ r)
         a[d, d] = self.n
         g[d] = -float(r.sum())
+        return a, g
+
+    def __call__(self, x: np.ndarray):
+        r, u = self._units(x)
+        a, g = self._normal(r, u)
         return r, a, g
 
     def polish(self, x: np.ndarray):
@@ -285,24 +290,15 @@ class _Radial:
         back rounds it once more, and this step (of rounding size) removes that.
         """
         r, u = self._units(x)
-        d = self.d
-        a = np.empty((d + 1, d + 1))
-        g = np.empty(d + 1)
-        for i in range(d):
-            for j in range(i, d):
-                a[i, j] = a[j, i] = float(u[i] @ u[j])
-            a[i, d] = a[d, i] = float(u[i].sum())
-            g[i] = -float(u[i] @ r)
-        a[d, d] = self.n
-        g[d] = -float(r.sum())
+        a, g = self._normal(r, u)
         try:
             step = np.linalg.solve(a, -g)
         except np.linalg.LinAlgError:
             return x, r, a, g
         # r(x + step) = r - u . step_c - step_R to first order; the step is tiny.
-        for i in range(d):
+        for i in range(self.d):
             r -= u[i] * step[i]
-        r -= step[d]
+        r -= step[self.d]
         g = g + a @ step
         return x + step, r, a, g
 
