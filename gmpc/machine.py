@@ -25,7 +25,7 @@ from ._results import Result, result
 from ._validation import as_vector, check_nonnegative, check_positive
 from .errors import MachineError, SurfaceNotFoundError
 
-__all__ = ["Hit", "ToolInfo", "Machine", "DryRunMachine"]
+__all__ = ["Hit", "ToolInfo", "Machine", "DryRunMachine", "probe_arguments"]
 
 
 @result
@@ -92,6 +92,21 @@ class Machine(Protocol):
         """The current ball-centre position."""
 
 
+def probe_arguments(nominal: Sequence[float], approach: Sequence[float],
+                    search_distance: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Validate the arguments of :meth:`Machine.probe`.
+
+    Returns the nominal point, the unit approach vector and the search distance.
+    """
+    p = as_vector(nominal, name="nominal", size=3)
+    a = as_vector(approach, name="approach", size=3)
+    norm = float(np.linalg.norm(a))
+    if norm == 0.0:
+        raise MachineError("approach must be a non-zero vector, got [0, 0, 0].")
+    search = check_nonnegative(search_distance, name="search_distance")
+    return p, a / norm, search
+
+
 class DryRunMachine:
     """A machine that returns nominal hits instantly, for checks and benchmarks.
 
@@ -121,13 +136,7 @@ class DryRunMachine:
     def probe(self, nominal: Sequence[float], approach: Sequence[float],
               search_distance: float) -> Hit:
         """Return the nominal point as the hit."""
-        p = as_vector(nominal, name="nominal", size=3)
-        a = as_vector(approach, name="approach", size=3)
-        norm = float(np.linalg.norm(a))
-        if norm == 0:
-            raise MachineError("approach must be a non-zero vector.")
-        a = a / norm
-        check_nonnegative(search_distance, name="search_distance")
+        p, a, _ = probe_arguments(nominal, approach, search_distance)
         centre = p - self._tool.radius * a
         self._pos = centre
         return Hit(point=p, normal=-a, nominal=p, approach=a, centre=centre)

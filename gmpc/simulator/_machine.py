@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import Result, result
-from .._validation import as_vector, check_int, check_nonnegative
+from .._validation import as_vector, check_int
 from ..errors import MachineError, SurfaceNotFoundError
-from ..machine import Hit, ToolInfo
+from ..machine import Hit, ToolInfo, probe_arguments
 from ._features import Bore, Boss, Feature, Touch
 from ._models import GeometricErrors, Motion, ProbeModel
 
@@ -209,13 +209,7 @@ class SimulatedCMM:
     def probe(self, nominal: Sequence[float], approach: Sequence[float],
               search_distance: float) -> Hit:
         """Probe near `nominal` travelling along `approach` (see the class notes)."""
-        p = as_vector(nominal, name="nominal", size=3)
-        a = as_vector(approach, name="approach", size=3)
-        norm = float(np.linalg.norm(a))
-        if norm == 0.0:
-            raise MachineError("approach must be a non-zero vector, got [0, 0, 0].")
-        a = a / norm
-        search = check_nonnegative(search_distance, name="search_distance")
+        p, a, search = probe_arguments(nominal, approach, search_distance)
         r_eff = self.probe_model.effective_radius
         start = p - a * (r_eff + self.motion.approach_distance)
         travel = self.motion.approach_distance + search
