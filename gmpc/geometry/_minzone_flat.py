@@ -340,7 +340,10 @@ def _caliper_zone(points: np.ndarray, algorithm: str):
     normal = np.array([-direction[1], direction[0]]) / np.linalg.norm(direction)
     # The pair lies on the "lower" line (deviation 0 along the inward normal).
     ref = Reference(np.array([e0, e1, v[best_j]]), np.array([-1.0, -1.0, 1.0]))
-    return _finish(points, centroid, scale, q, normal, ref, tol, h, algorithm)
+    fit = _finish(points, centroid, scale, q, normal, ref, tol, h, algorithm)
+    # Every hull edge was tried, so the zone is global whatever the local bound says.
+    return dataclasses.replace(
+        fit, notes=tuple(n for n in fit.notes if "prove it global" not in n))
 
 
 def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> LineFit:
@@ -348,9 +351,17 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
     algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
     if algorithm in ("hull", "rotating_calipers"):
         return _caliper_zone(points, algorithm)
-    fit = _zone(points, algorithm)
-    if any("prove it global" in note for note in fit.notes):
-        # The exhaustive hull search settles what the bound could not.
+    try:
+        fit = _zone(points, algorithm)
+    except DegenerateGeometryError:
+        if algorithm == "lp":
+            raise
+        # No alternating reference in the least-squares frame (points that share an
+        # abscissa there, such as [a, -2a, a]); the hull's edges always settle it.
+        return _caliper_zone(points, "rotating_calipers")
+    if not fit.certified or any("prove it global" in note for note in fit.notes):
+        # The exhaustive hull search settles what the exchange could not (a
+        # non-alternating stop on tied data) or the bound could not prove.
         return _caliper_zone(points, "rotating_calipers")
     return fit
 
@@ -358,9 +369,21 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
 def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
-    fit = _zone(points, algorithm)
-    if any("prove it global" in note for note in fit.notes):
-        # A thick point set: settle it by enumerating the hull's candidate zones.
+    try:
+        fit = _zone(points, algorithm)
+    except DegenerateGeometryError as exc:
+        if algorithm == "lp":
+            raise
+        from scipy.spatial import QhullError
+
+        try:
+            return _hull_zone_3d(points, algorithm)
+        except QhullError:  # no solid hull either: the first diagnosis stands
+            raise exc from None
+    if algorithm != "lp" and (not fit.certified
+                              or any("prove it global" in note for note in fit.notes)):
+        # A thick point set, or an exchange that stopped without alternation: settle
+        # it by enumerating the hull's candidate zones.
         return _hull_zone_3d(points, algorithm)
     return fit
 
