@@ -11,12 +11,13 @@ from .._validation import check_positive
 from ..errors import ConvergenceError, InvalidInputError
 from ._form3d_local import LocalSolution
 
-__all__ = ["REFERENCE_POINTS", "subsample", "region_radius", "contacts_of", "is_vertex",
-           "working_subset", "roles", "check_budget_note"]
+__all__ = ["REFERENCE_POINTS", "subsample", "region_radius", "contacts_of", "NOT_SHARP",
+           "covered_note",
+           "working_subset", "roles", "candidates"]
 
 # The reference feature (least squares) is fitted to at most this many points, evenly
 # spread through the input: it only centres the feasible region.
-REFERENCE_POINTS = 4096
+REFERENCE_POINTS = 1024
 DEFAULT_OFFSET = 0.2  # default max_offset, as a fraction of the reference radius
 
 
@@ -44,16 +45,24 @@ def region_radius(max_offset, radius: float, what: str) -> float:
     return value
 
 
-def is_vertex(sol: LocalSolution, p: int, kind: str) -> bool:
-    n_r = 2 if kind == "mz" else 1
-    k = sol.outer.size + sol.inner.size
-    pos = bool(np.all(sol.lam > 1e-9)) and bool(np.all(sol.mu > 1e-9))
-    return sol.newton and pos and k == p + n_r
+def roles(sol: LocalSolution, tol: float = 0.0) -> list[tuple[int, str]]:
+    """The contacts with their roles; with `tol`, also the points tied with them.
 
+    Points within `tol` of a surface the solution touches define it as much as the
+    solver's contacts do (data on the zone's boundary), and the certificate uses them:
+    at most 64 per surface are listed, spread through the input.
+    """
+    from ._minzone_core import spread_subset
 
-def roles(sol: LocalSolution) -> list[tuple[int, str]]:
-    return ([(int(i), "outer") for i in sol.outer]
-            + [(int(i), "inner") for i in sol.inner])
+    out, inn = sol.outer, sol.inner
+    if tol > 0.0:
+        if out.size:
+            ties = spread_subset(np.flatnonzero(sol.r >= sol.r_out - tol))
+            out = np.concatenate([out, np.setdiff1d(ties, out)])
+        if inn.size:
+            ties = spread_subset(np.flatnonzero(sol.r <= sol.r_in + tol))
+            inn = np.concatenate([inn, np.setdiff1d(ties, inn)])
+    return [(int(i), "outer") for i in out] + [(int(i), "inner") for i in inn]
 
 
 def contacts_of(pairs, dev: np.ndarray) -> tuple[Contact, ...]:
@@ -74,10 +83,45 @@ def working_subset(r: np.ndarray, sol: LocalSolution, kind: str, k: int = 24) ->
     return np.unique(np.concatenate(parts).astype(int))
 
 
-def check_budget_note(text: str) -> str:
-    return text
+def candidates(sol: LocalSolution, kind: str, terms_fn, *, tol: float, k: int = 256):
+    """(out, inn): (r, g, c, eta) of the contacts and the k points nearest each surface.
+
+    Sorted by their offset eta from the surface, contacts first with eta = 0; points
+    within `tol` of the surface count as contacts (ties: data on the zone's boundary).
+    `terms_fn(idx)` gives (r, g, c) at the solution.
+    """
+    def side(contacts, offset):
+        if not contacts.size:
+            return (np.zeros(0), np.zeros((0, 1)), np.zeros(0), np.zeros(0))
+        eta = np.maximum(offset, 0.0)
+        eta[eta <= tol] = -1.0
+        eta[contacts] = -1.0
+        n = eta.shape[0]
+        take = np.argpartition(eta, min(k, n - 1))[:min(k, n)] if n > k else np.arange(n)
+        take = take[np.argsort(eta[take], kind="stable")]
+        r, g, c = terms_fn(take)
+        return r, g, c, np.maximum(eta[take], 0.0)
+
+    out = side(sol.outer, sol.r_out - sol.r) if kind in ("mz", "mcc") else side(
+        np.zeros(0, int), None)
+    inn = side(sol.inner, sol.r - sol.r_in) if kind in ("mz", "mic") else side(
+        np.zeros(0, int), None)
+    return out, inn
 
 
 def restart_limit_error(what: str) -> ConvergenceError:
     return ConvergenceError(f"the {what} search kept finding better local optima; "
                             "the data have no well-defined optimum near the reference.")
+
+
+NOT_SHARP = ("not proved optimal: the optimality (KKT) conditions hold at the contacts, "
+             "but they do not form a sharp vertex (too few contacts or a vanishing "
+             "multiplier), so neither uniqueness nor global optimality was shown")
+
+
+def covered_note(kappa: float, radius: float, what: str) -> str:
+    """The note of a solution whose uniqueness ball covers the feasible region."""
+    return (f"global in the feasible region: the contacts (sharpness {kappa:.3g}) and "
+            f"their neighbours make it the only optimum among {what} within {radius:.3g} "
+            "(input units) of it, which covers the region")
+

@@ -21,10 +21,12 @@ import numpy as np
 
 from ..errors import DegenerateGeometryError
 from ._form3d_bounds import axis_terms, beta
-from ._form3d_charts import AxisChart, axis_chart
+from ._form3d_charts import AxisChart, Cloud, axis_chart
 from ._form3d_common import (
+    NOT_SHARP,
+    candidates,
     contacts_of,
-    is_vertex,
+    covered_note,
     region_radius,
     restart_limit_error,
     roles,
@@ -32,7 +34,7 @@ from ._form3d_common import (
     working_subset,
 )
 from ._form3d_enclose import direction_search
-from ._form3d_global import box_search, sharpness_of, uniqueness_radius
+from ._form3d_global import box_search, uniqueness_radius
 from ._form3d_local import RegionExit, solve_local
 from ._minzone_core import fast_axes, rounding_tol
 from ._numerics import arc_coverage, centre_and_scale, column_condition, orient_largest_positive
@@ -60,11 +62,21 @@ class AxisProblem:
             raise DegenerateGeometryError(
                 f"points are collinear; a {feature} needs points spread around an axis.")
         self.tol = rounding_tol(float(np.abs(self.q).max()))
+        self.cloud = Cloud(self.q)
         point, axis = reference
-        self.ref = axis_chart(self.q, (np.asarray(point) - self.centroid) / self.scale,
+        self.ref = axis_chart(self.cloud, (np.asarray(point) - self.centroid) / self.scale,
                               np.asarray(axis, dtype=np.float64))
-        self.loc = self.ref.local()
-        self.s = s
+        self._loc = None
+
+    @property
+    def loc(self) -> np.ndarray:
+        """All points in the reference chart's frame (computed when first needed)."""
+        if self._loc is None:
+            self._loc = self.ref.local()
+        return self._loc
+
+    def rows(self, idx) -> np.ndarray:
+        return self.ref.local(idx) if self._loc is None else self._loc[idx]
 
     def chart_at(self, x: np.ndarray) -> AxisChart:
         return self.ref.moved(x)
@@ -81,7 +93,7 @@ def _lines_terms(prob: AxisProblem):
     z_lo, z_hi = prob.ref.z_lo, prob.ref.z_hi
 
     def terms(cells: np.ndarray, idx: np.ndarray):
-        loc = prob.loc[idx]
+        loc = prob.rows(idx)
         a = np.column_stack([cells[:, 0], cells[:, 1], np.full(cells.shape[0], z_lo)])
         b = np.column_stack([cells[:, 2], cells[:, 3], np.full(cells.shape[0], z_hi)])
         d = b - a
@@ -105,7 +117,8 @@ def certify_axis(prob: AxisProblem, sol, kind: str, region: float):
         subset = working_subset(sol.r, sol, kind)
         tau_max = 2.0 * region / length
         status, info, evals = direction_search(
-            prob.loc, subset, value=sol.r_out, tol=4 * prob.tol, tau_max=tau_max,
+            lambda idx=None: prob.loc if idx is None else prob.rows(idx), subset,
+            value=sol.r_out, tol=4 * prob.tol, tau_max=tau_max,
             axis_star=prob.ref.rot @ sol.chart.axis)
         if status == "global":
             return True, (f"global in the feasible region: a branch and bound over axis "
@@ -119,20 +132,18 @@ def certify_axis(prob: AxisProblem, sol, kind: str, region: float):
             return False, "", (origin, axis)
         return False, ("locally optimal: the search over axis directions did not finish "
                        "within its budget"), None
-    if not is_vertex(sol, 4, kind):
-        return False, ("locally optimal: the contacts are not a vertex with positive "
-                       "multipliers, so the uniqueness argument does not apply"), None
-    idx_o, idx_i = sol.outer, sol.inner
-    t_o = axis_terms(prob.loc[idx_o], x_star, prob.ref.z_lo, prob.ref.z_hi)
-    t_i = axis_terms(prob.loc[idx_i], x_star, prob.ref.z_lo, prob.ref.z_hi)
-    kappa = sharpness_of(kind, t_o.g, t_i.g)
+    def terms_at(idx):
+        t = axis_terms(prob.rows(idx), x_star, prob.ref.z_lo, prob.ref.z_hi)
+        return t.r, t.g, t.c
+
+    out, inn = candidates(sol, kind, terms_at, tol=4 * prob.tol)
     reach = float(np.linalg.norm(x_star)) + math.sqrt(2.0) * region
-    nu_u = uniqueness_radius(kind, t_o.r, t_o.c, t_i.r, t_i.c, kappa=kappa,
-                             tol=4 * prob.tol, length=length, nu_max=reach)
+    nu_u, kappa = uniqueness_radius(kind, out, inn, tol=4 * prob.tol, length=length,
+                                    nu_max=reach)
+    if nu_u <= 0.0:
+        return False, NOT_SHARP, None
     if nu_u >= reach:
-        return True, (f"global in the feasible region: the contacts' sharpness "
-                      f"{kappa:.3g} makes the solution unique within "
-                      f"{nu_u * prob.scale:.3g} of it, which covers the region"), None
+        return True, covered_note(kappa, nu_u * prob.scale, "axes"), None
     terms = _lines_terms(prob)
     value = sol.r_out - sol.r_in if kind == "mz" else sol.r_in
 
@@ -148,8 +159,8 @@ def certify_axis(prob: AxisProblem, sol, kind: str, region: float):
     if cert.better is not None:
         return False, "", prob.chart_at(cert.better)
     if cert.global_:
-        return True, (f"global in the feasible region: unique within "
-                      f"{nu_u * prob.scale:.3g} of the solution (sharpness {kappa:.3g}), "
+        return True, (f"global in the feasible region: the only optimum within "
+                      f"{nu_u * prob.scale:.3g} (input units) of it (sharpness {kappa:.3g}), "
                       f"and a branch and bound over {cert.boxes} boxes of axes found "
                       "nothing better elsewhere"), None
     return False, f"locally optimal (a strict local optimum): {cert.note}", None
@@ -181,7 +192,7 @@ def solve_axis(prob: AxisProblem, kind: str, region: float, *, what: str):
             start = better
         else:
             origin, axis = better
-            start = AxisChart(prob.q, origin, _frame(axis, prob.ref), prob.ref.z_lo,
+            start = AxisChart(prob.cloud, origin, _frame(axis, prob.ref), prob.ref.z_lo,
                               prob.ref.z_hi)
     raise restart_limit_error(what)
 
@@ -218,7 +229,7 @@ def axis_result(prob: AxisProblem, sol, kind: str, *, certified: bool, note: str
     # The axis point nearest the centroid (the origin of the scaled points).
     o = chart.origin
     foot = o - float(o @ axis) * axis
-    pairs = roles(sol)
+    pairs = roles(sol, 4 * prob.tol)
     idx = np.array([i for i, _ in pairs], dtype=int)
     _, g = chart.grads(idx)
     sign = np.array([1.0 if role == "outer" else -1.0 for _, role in pairs])

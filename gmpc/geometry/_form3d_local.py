@@ -75,15 +75,20 @@ def _working_set(r: np.ndarray, kind: str, k: int) -> np.ndarray:
 
 
 def _violators(r: np.ndarray, kind: str, hi: float, lo: float, tol: float):
-    """Points outside [lo, hi] by more than tol, worst first (at most _BATCH)."""
+    """Points outside [lo, hi] by more than tol, worst first (at most a batch).
+
+    The batch grows with n (as n^(1/3)): a bigger working set costs little in the LP
+    and saves passes over the points.
+    """
+    batch = max(_BATCH, int(2.0 * r.shape[0] ** (1.0 / 3.0)))
     excess = np.zeros_like(r)
     if kind in ("mz", "mcc"):
         excess = np.maximum(excess, r - hi)
     if kind in ("mz", "mic"):
         excess = np.maximum(excess, lo - r)
     bad = np.flatnonzero(excess > tol)
-    if bad.size > _BATCH:
-        bad = bad[np.argpartition(-excess[bad], _BATCH)[:_BATCH]]
+    if bad.size > batch:
+        bad = bad[np.argpartition(-excess[bad], batch)[:batch]]
     return bad
 
 
@@ -237,7 +242,7 @@ def _contacts_from_duals(w: np.ndarray, d_o: np.ndarray, d_i: np.ndarray):
 
 
 def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
-                max_rounds: int = 60) -> LocalSolution:
+                max_rounds: int = 60, r_all: np.ndarray | None = None) -> LocalSolution:
     """Solve criterion `kind` from `chart` (see the module docstring).
 
     Parameters
@@ -251,14 +256,18 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
     inside : callable, optional
         ``inside(chart) -> bool``: the feasible region. A step that leaves it stops the
         solver with ``RegionExit`` (for MIC, an unbounded direction of the data).
+    r_all : array, optional
+        The distances at the start, if already known (saves a pass over the points).
     """
-    r_all = chart.radii()
-    w = _working_set(r_all, kind, _WORKING)
+    if r_all is None:
+        r_all = chart.radii()
+    w = _working_set(r_all, kind, max(_WORKING, int(r_all.shape[0] ** (1.0 / 3.0))))
     total = 0
     newton_tried: set[tuple] = set()
     for _ in range(max_rounds):
         # --- step 1: trust-region SLP on the working set -----------------------------
         contacts = None
+        last_key = None
         for _ in range(80):
             total += 1
             r, g = chart.grads(w)
@@ -272,6 +281,12 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
             gain = f0 - pred
             if gain <= 2.0 * tol:
                 break
+            # The same contacts twice: Newton settles them faster than the trust region
+            # (which zigzags when there are fewer contacts than unknowns).
+            key = (tuple(contacts[0].tolist()), tuple(contacts[2].tolist()))
+            if key == last_key and key not in newton_tried:
+                break
+            last_key = key
             trial = chart.moved(x)
             f1 = objective(trial.radii(w), kind)
             ratio = (f0 - f1) / gain

@@ -19,17 +19,19 @@ import math
 import numpy as np
 
 from ..errors import DegenerateGeometryError
-from ._form3d_charts import CentreChart
+from ._form3d_charts import CentreChart, Cloud
 from ._form3d_common import (
+    NOT_SHARP,
+    candidates,
     contacts_of,
-    is_vertex,
+    covered_note,
     region_radius,
     restart_limit_error,
     roles,
     subsample,
     working_subset,
 )
-from ._form3d_global import box_search, sharpness_of, uniqueness_radius
+from ._form3d_global import box_search, uniqueness_radius
 from ._form3d_local import LocalSolution, RegionExit, solve_local
 from ._minzone_core import rounding_tol
 from ._numerics import centre_and_scale, column_condition
@@ -54,21 +56,18 @@ def _cap_half_angle(q: np.ndarray, centre: np.ndarray) -> float:
 def _certify(q, c_ref, sol: LocalSolution, kind: str, region: float, tol: float,
              scale: float):
     x_star = sol.chart.centre - c_ref
-    if not is_vertex(sol, 3, kind):
-        return False, ("locally optimal: the contacts are not a vertex with positive "
-                       "multipliers, so the uniqueness argument does not apply"), None
-    r_o, g_o = sol.chart.grads(sol.outer) if sol.outer.size else (np.zeros(0),
-                                                                    np.zeros((0, 3)))
-    r_i, g_i = sol.chart.grads(sol.inner) if sol.inner.size else (np.zeros(0),
-                                                                    np.zeros((0, 3)))
-    kappa = sharpness_of(kind, g_o, g_i)
+    def terms_at(idx):
+        r, g = sol.chart.grads(idx)
+        return r, g, np.ones_like(r)
+
+    out, inn = candidates(sol, kind, terms_at, tol=4 * tol)
     reach = float(np.linalg.norm(x_star)) + region
-    nu_u = uniqueness_radius(kind, r_o, np.ones_like(r_o), r_i, np.ones_like(r_i),
-                             kappa=kappa, tol=4 * tol, length=None, nu_max=reach)
+    nu_u, kappa = uniqueness_radius(kind, out, inn, tol=4 * tol, length=None,
+                                    nu_max=reach)
+    if nu_u <= 0.0:
+        return False, NOT_SHARP, None
     if nu_u >= reach:
-        return True, (f"global in the feasible region: the contacts' sharpness "
-                      f"{kappa:.3g} makes the centre unique within a distance that "
-                      "covers the region"), None
+        return True, covered_note(kappa, nu_u * scale, "centres"), None
 
     def dist(cells, idx):
         d = q[idx][None, :, :] - (c_ref + cells)[:, None, :]
@@ -84,8 +83,9 @@ def _certify(q, c_ref, sol: LocalSolution, kind: str, region: float, tol: float,
     if cert.better is not None:
         return False, "", c_ref + cert.better
     if cert.global_:
-        return True, (f"global in the feasible region: unique within {nu_u * scale:.3g} "
-                      f"of the centre (sharpness {kappa:.3g}), and a branch and bound "
+        return True, (f"global in the feasible region: the only optimum within "
+                      f"{nu_u * scale:.3g} (input units) of the centre (sharpness "
+                      f"{kappa:.3g}), and a branch and bound "
                       f"over {cert.boxes} boxes of centres found nothing better "
                       "elsewhere"), None
     return False, f"locally optimal (a strict local optimum): {cert.note}", None
@@ -107,7 +107,8 @@ def _sphere(points: np.ndarray, kind: str, max_offset) -> SphereFit:
     def inside(ch):
         return float(np.linalg.norm(ch.centre - c_ref)) <= 1.5 * region
 
-    start = CentreChart(q, c_ref)
+    cloud = Cloud(q)
+    start = CentreChart(cloud, c_ref)
     delta = max(float(np.ptp(start.radii())), 1e-6)
     total = 0
     for _ in range(6):
@@ -121,11 +122,11 @@ def _sphere(points: np.ndarray, kind: str, max_offset) -> SphereFit:
         certified, note, better = _certify(q, c_ref, sol, kind, region, tol, scale)
         if better is None:
             break
-        start = CentreChart(q, better)
+        start = CentreChart(cloud, better)
     else:
         raise restart_limit_error("sphere")
     return _result(centroid, scale, sol, kind, certified=certified, notes=[note] if note
-                   else [], iterations=total)
+                   else [], iterations=total, tol=4 * tol)
 
 
 def _outside(q, c_ref, kind: str, region: float):
@@ -143,13 +144,13 @@ def _outside(q, c_ref, kind: str, region: float):
 
 
 def _result(centroid, scale, sol: LocalSolution, kind: str, *, certified, notes,
-            iterations) -> SphereFit:
+            iterations, tol: float = 0.0) -> SphereFit:
     r = sol.r * scale
     r_in, r_out = float(r.min()), float(r.max())
     radius = 0.5 * (r_in + r_out) if kind == "mz" else r_in
     dev = r - radius
     n = r.shape[0]
-    pairs = roles(sol)
+    pairs = roles(sol, tol)
     idx = np.array([i for i, _ in pairs], dtype=int)
     _, g = sol.chart.grads(idx)
     sign = np.array([1.0 if role == "outer" else -1.0 for _, role in pairs])
