@@ -14,10 +14,13 @@ import numpy as np
 
 from .._units import unit_label
 
-__all__ = ["rounding_floor", "length", "number", "pair", "plural", "vector"]
+__all__ = ["rounding_floor", "length", "number", "pair", "plural", "vector",
+           "verdict_counts", "PROBABILITY_FLOOR"]
 
 # A result below 64 ulp of the data's largest coordinate is rounding, not a measurement.
 _ULPS = 64.0
+# The same for probabilities and other values of order 1 (escape rates, biases).
+PROBABILITY_FLOOR = _ULPS * float(np.finfo(np.float64).eps)
 
 
 def rounding_floor(data: object) -> float:
@@ -84,3 +87,12 @@ def pair(low: float, high: float, *, digits: int = 10) -> tuple[str, str]:
 def plural(n: int, word: str, many: str | None = None) -> str:
     """``1 part``, ``2 parts`` (or `many` for an irregular plural)."""
     return f"{n} {word if n == 1 else (many or word + 's')}"
+
+
+_ORDER = ("conformance_proven", "not_proven", "nonconformance_proven")
+
+
+def verdict_counts(verdicts) -> str:
+    """``2 conformance proven, 1 not proven, 0 nonconformance proven``."""
+    values = [getattr(v, "value", str(v)).replace(" ", "_") for v in verdicts]
+    return ", ".join(f"{values.count(k)} {k.replace('_', ' ')}" for k in _ORDER)
