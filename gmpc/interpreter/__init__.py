@@ -1,14 +1,16 @@
-"""The AVAIL-like part-program interpreter.
+"""The part-program interpreter: AVAIL and a DMIS subset.
 
-Programs written in the language of the thesis's Brown & Sharpe CMM (its Appendices A
-and B) run unchanged on any :class:`~gmpc.machine.Machine`: the simulated CMM, the
-dry-run machine, or an adapter to a real one. The pipeline is
+Programs written in AVAIL, the language of the thesis's Brown & Sharpe CMM (its
+Appendices A and B), and in DMIS, the language of today's CMM software, run on any
+:class:`~gmpc.machine.Machine`: the simulated CMM, the dry-run machine, or an adapter to
+a real one. The pipeline is
 
-    source -> dialect front end (AVAIL) -> statements -> binder (registry, static
-    checks) -> flat instruction list -> executor -> Machine
+    source -> dialect front end (AVAIL or DMIS) -> statements -> binder (registry,
+    static checks) -> flat instruction list -> executor -> Machine
 
-The front end and the registry are per dialect, so a DMIS subset can be added as a
-second front end that produces the same statements. See ``docs/avail.md``.
+The front end, the command table, the binder's checks and the handlers are per dialect;
+the binder's core and the executor's are shared. See ``docs/avail.md`` and
+``docs/dmis.md``.
 
 Examples
 --------
