@@ -138,8 +138,9 @@ def format_failures(plan) -> str:
 @click.argument("design", type=click.Path(dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Print the whole plan as JSON.")
 @click.option("--program", "program_path", type=click.Path(dir_okay=False), default=None,
-              help="Write the generated AVAIL program here, and its sidecar run file "
-                   "beside it (same name, .toml); never over DESIGN.")
+              help="Write the generated program here (DMIS when the name ends in .dmi, "
+                   ".dms or .dmis, else AVAIL), and its sidecar run file beside it (same "
+                   "name, .toml); never over DESIGN.")
 @force_option("--program or its sidecar")
 @_RUNS
 @_SEED

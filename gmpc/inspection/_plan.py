@@ -35,6 +35,7 @@ from ..errors import (
     ProgramError,
 )
 from ._design import Design, InspectFeature
+from ._dmis_program import program_for
 from ._measure import MeasurementSession, decide_part, verdict_accepts
 from ._plan_points import (
     describe_defect,
@@ -329,6 +330,7 @@ def sidecar_data(plan: InspectionPlan) -> dict:
 def write_program(plan: InspectionPlan, path, *, force: bool = False) -> tuple[str, str]:
     """Write the plan's program to `path` and its sidecar run file beside it.
 
+    The program is DMIS when `path` ends in ``.dmi``, ``.dms`` or ``.dmis``, else AVAIL.
     Both are written atomically. Neither may be the design file the plan was made
     from, and an existing program or sidecar (which may hold edits) is replaced only
     with `force`.
@@ -360,6 +362,6 @@ def write_program(plan: InspectionPlan, path, *, force: bool = False) -> tuple[s
               "The design's part as the process makes it on average (mean sizes and lobe\n"
               "amplitudes, phases from the design's seed), with no defect; format:\n"
               "docs/simulator.md.")
-    write_text_atomic(p, plan.program)
+    write_text_atomic(p, program_for(plan, p))
     write_text_atomic(side, dumps_toml(sidecar_data(plan), header=header))
     return str(p), str(side)

@@ -31,12 +31,16 @@ __all__ = [
     "Line",
     "Plane",
     "Circle",
+    "Cylinder",
+    "Sphere",
+    "Cone",
     "Distance",
     "Angle",
     "Form",
     "Buffer",
     "plane_basis",
     "fit_plane_element",
+    "fit_plane_points",
     "fit_line_in_plane",
     "fit_circle_in_plane",
     "intersect",
@@ -170,6 +174,50 @@ class Circle(Element):
         self.fit = fit
 
 
+class Cylinder(Element):
+    """A cylinder: a point on its axis, the axis direction, the radius."""
+
+    __slots__ = ("point", "axis", "radius", "hits", "fit")
+
+    def __init__(self, point: np.ndarray, axis: np.ndarray, radius: float,
+                 hits: HitSet | None = None, fit: object = None) -> None:
+        super().__init__("CYLNDR")
+        self.point = point
+        self.axis = axis
+        self.radius = radius
+        self.hits = hits
+        self.fit = fit
+
+
+class Sphere(Element):
+    """A sphere: its centre and radius."""
+
+    __slots__ = ("center", "radius", "hits", "fit")
+
+    def __init__(self, center: np.ndarray, radius: float, hits: HitSet | None = None,
+                 fit: object = None) -> None:
+        super().__init__("SPHERE")
+        self.center = center
+        self.radius = radius
+        self.hits = hits
+        self.fit = fit
+
+
+class Cone(Element):
+    """A cone: its apex, the axis direction (from the apex into the cone), half-angle."""
+
+    __slots__ = ("apex", "axis", "half_angle", "hits", "fit")
+
+    def __init__(self, apex: np.ndarray, axis: np.ndarray, half_angle: float,
+                 hits: HitSet | None = None, fit: object = None) -> None:
+        super().__init__("CONE")
+        self.apex = apex
+        self.axis = axis
+        self.half_angle = half_angle
+        self.hits = hits
+        self.fit = fit
+
+
 class Distance(Element):
     """A distance and the separation vector it was measured along."""
 
@@ -241,6 +289,21 @@ def _orient(normal: np.ndarray, hits: HitSet) -> np.ndarray:
     # Make the normal point out of the material, as the hits' normals do.
     s = float(np.sum(hits.normals @ normal))
     return -normal if s < 0 else normal
+
+
+def fit_plane_points(points: np.ndarray, method: str = "least_squares"):
+    """A plane fit by `method`; a minimum zone that is not unique is found by the LP.
+
+    A face whose form varies along one direction only (waves, no defect), sampled
+    symmetrically, has a family of minimum zones of one width: the exact solver reports
+    the degeneracy, and the LP (``algorithm="lp"``) finds that width.
+    """
+    try:
+        return fit_plane(points, method=method)
+    except DegenerateGeometryError:
+        if method != "minimum_zone":
+            raise
+        return fit_plane(points, method=method, algorithm="lp")
 
 
 def fit_plane_element(hits: HitSet) -> Plane:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import dataclasses
 import gc
 import io
 import math
@@ -13,6 +14,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from .._limits import DEFAULT_MAX_STEPS, current_budget
 from .._results import Result, result
 from .._validation import check_int, check_option, check_positive
 from ..errors import InvalidInputError, ProgramRuntimeError, ProgramSyntaxError
@@ -21,13 +23,15 @@ from ._avail import parse_avail
 from ._avail_binder import AvailBinder
 from ._avail_vm import AvailVM
 from ._binder import Binder, Program
+from ._dmis import parse_dmis
+from ._dmis_binder import DmisBinder
+from ._dmis_vm import DmisVM
 from ._source import Diagnostic, SourceFile
 from ._syntax import Statement
 
 __all__ = ["parse", "check", "load_program", "run_program", "ProgramResult", "Printed",
            "RunTable", "DIALECTS", "DEFAULT_MAX_STEPS", "dialect_of", "normalise_newlines"]
 
-DEFAULT_MAX_STEPS = 100_000
 
 
 class Dialect(NamedTuple):
@@ -42,6 +46,7 @@ class Dialect(NamedTuple):
 
 DIALECTS: dict[str, Dialect] = {
     "avail": Dialect("avail", parse_avail, AvailBinder, AvailVM, (".avail",)),
+    "dmis": Dialect("dmis", parse_dmis, DmisBinder, DmisVM, (".dmi", ".dms", ".dmis")),
 }
 
 
@@ -251,7 +256,16 @@ class ProgramResult(Result):
     error : dict or None
         For an incomplete run: code, message, line, column.
     main_loop_line : int or None
-        The LOOP/TIMES whose iterations are the table's rows.
+        The loop whose iterations are the table's rows.
+    dialect : str
+        ``"avail"`` or ``"dmis"``.
+    outputs : tuple of dict
+        DMIS: every ``OUTPUT`` record in order, ``{"label": "FA(CIR1)", "kind":
+        "FEAT/CIRCLE", "values": {...}, "line": 12}``; nominals (``F()``) and actuals
+        (``FA()``) are separate records.
+    devices : dict
+        DMIS: the text each ``DEVICE/STOR`` file received, by its resolved path. The
+        library writes no file; ``gmpc run`` writes these.
     """
 
     program: str
@@ -265,6 +279,9 @@ class ProgramResult(Result):
     notes: tuple[str, ...] = ()
     error: dict | None = None
     main_loop_line: int | None = None
+    dialect: str = "avail"
+    outputs: tuple[dict, ...] = ()
+    devices: dict = dataclasses.field(default_factory=dict)
 
     def values(self, name: str, axis: str | None = None) -> list[float]:
         """Every printed value of `name` (on `axis`, required when it has several)."""
@@ -333,7 +350,10 @@ def _result(vm: Any, *, complete: bool, error: ProgramRuntimeError | None) -> Pr
     res = ProgramResult(program=vm.program.source.name, complete=complete, steps=vm.steps,
                         units=vm.units, printed=printed, elements=elements,
                         report=tuple(vm.report), messages=tuple(vm.messages),
-                        notes=tuple(notes), error=err, main_loop_line=vm.program.main_loop_line)
+                        notes=tuple(notes), error=err, main_loop_line=vm.program.main_loop_line,
+                        dialect=vm.program.dialect,
+                        outputs=tuple(getattr(vm, "outputs", ())),
+                        devices=vm.device_texts() if hasattr(vm, "device_texts") else {})
     tnote = _excluded_note([p for p in printed if p.row is None])
     if tnote:
         object.__setattr__(res, "notes", res.notes + (tnote,))
@@ -343,12 +363,16 @@ def _result(vm: Any, *, complete: bool, error: ProgramRuntimeError | None) -> Pr
 def run_program(program: Program, machine: Machine, *,
                 answers: Mapping[str, float] | None = None,
                 ask: Callable[[str, str], float] | None = None,
-                max_steps: int = DEFAULT_MAX_STEPS,
+                max_steps: int | None = None,
                 timeout: float | None = None,
                 trace: Callable[[dict], None] | None = None,
                 on_print: Callable[[str], None] | None = None,
                 on_message: Callable[[str], None] | None = None,
-                progress: Callable[[int], None] | None = None) -> ProgramResult:
+                progress: Callable[[int], None] | None = None,
+                output_dir: str | os.PathLike[str] | None = None,
+                allow_paths: tuple = (),
+                protected: tuple = (),
+                device_files: bool = True) -> ProgramResult:
     """Run a program on a machine.
 
     Parameters
@@ -363,11 +387,13 @@ def run_program(program: Program, machine: Machine, *,
     ask : callable, optional
         ``ask(name, text) -> float`` for prompts without a scripted answer. Without
         it such a prompt stops the run with an error that names it.
-    max_steps : int
-        The most statements (and hits) a run may execute.
+    max_steps : int, optional
+        The most statements (and hits) a run may execute; default the budget's
+        (``gmpc.budget``, 100 000 unless changed).
     timeout : float, optional
-        The most seconds of wall-clock time a run may take; a run over it stops with
-        error E0412 within milliseconds.
+        The most seconds of wall-clock time a run may take, default the budget's (no
+        limit unless changed); a run over it stops with error E0412 within
+        milliseconds.
     trace : callable, optional
         Receives one dict per event: ``stmt``, ``assign``, ``define``, ``move``,
         ``hit``, ``prompt``, ``print``, ``align``, ``jump``, ...
@@ -375,6 +401,16 @@ def run_program(program: Program, machine: Machine, *,
         Receive each report line and each operator message as it is produced.
     progress : callable, optional
         Called with the number of steps done, every 256 steps (for a progress bar).
+    output_dir : path, optional
+        DMIS: the run's folder, against which ``DEVICE/STOR`` files are resolved and to
+        which they are confined (default: the current directory).
+    allow_paths : sequence of path
+        DMIS: more folders that ``DEVICE/STOR`` files may name.
+    protected : sequence of path
+        DMIS: files no device may name (the run's inputs; the program always is one).
+    device_files : bool
+        DMIS: False when the output goes elsewhere (``gmpc run --dmis-output``): then
+        ``DEVICE/STOR`` names are recorded but neither resolved nor confined.
 
     Returns
     -------
@@ -393,7 +429,10 @@ def run_program(program: Program, machine: Machine, *,
         raise InvalidInputError(f"machine must implement the Machine protocol (units, "
                                 f"move_to, probe, manual_hits, select_tool, position), got "
                                 f"{type(machine).__name__}.")
-    steps = check_int(max_steps, name="max_steps", minimum=1)
+    limits = current_budget()
+    steps = check_int(limits.max_steps if max_steps is None else max_steps,
+                      name="max_steps", minimum=1)
+    timeout = limits.timeout if timeout is None else timeout
     limit = None if timeout is None else check_positive(timeout, name="timeout")
     clean: dict[str, float] = {}
     for key, value in (answers or {}).items():
@@ -405,9 +444,13 @@ def run_program(program: Program, machine: Machine, *,
             raise InvalidInputError(f"answers[{key!r}] must be a finite number, got "
                                     f"{value!r}.")
         clean[key] = float(value)
+    extra: dict[str, Any] = {}
+    if program.dialect == "dmis":
+        extra = {"output_dir": output_dir, "allow_paths": tuple(allow_paths),
+                 "protected": tuple(protected), "device_files": bool(device_files)}
     vm = DIALECTS[program.dialect].vm(
         program, machine, answers=clean, ask=ask, max_steps=steps, timeout=limit,
-        trace=trace, on_print=on_print, on_message=on_message)
+        trace=trace, on_print=on_print, on_message=on_message, **extra)
     vm.progress = progress
     try:
         vm.run()
