@@ -10,7 +10,7 @@ from .._results import Contact
 from ..errors import DegenerateGeometryError
 from ._leastsq import project_to_plane
 from ._minzone_core import fast_axes, rounding_tol
-from ._numerics import arc_coverage_about, centre_and_scale
+from ._numerics import COMPILED_FROM, arc_coverage_about, centre_and_scale
 from ._results import CircleFit
 
 __all__ = ["FLAT", "Plane", "dist", "circumcentre", "centre_2_2", "kasa_start",
@@ -47,7 +47,7 @@ class Plane:
 
 def dist(q: np.ndarray, c: np.ndarray) -> np.ndarray:
     """Distances from each row of q to the centre c (one compiled pass for big sets)."""
-    if q.shape[0] < 256 or not q.flags.c_contiguous:
+    if q.shape[0] <= COMPILED_FROM or not q.flags.c_contiguous:
         d = q - c
         return np.sqrt(np.einsum("ij,ij->i", d, d))
     from . import _ball_kernels

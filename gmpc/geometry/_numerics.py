@@ -308,12 +308,20 @@ def _solve_step(a, g, lam, x, r, jac):
     return np.linalg.solve(a + lam * np.diag(diag), -g)
 
 
+# Below this many points the numpy paths are as fast as a compiled pass, and a first
+# call does not pay for loading numba (about 0.2-0.5 s) and its cached kernels.
+COMPILED_FROM = 4096
+
+
 def arc_coverage_about(x: np.ndarray, y: np.ndarray, cx: float, cy: float) -> float:
     """The arc that points (x, y) cover about (cx, cy), in radians, in O(n).
 
-    The same value as ``arc_coverage(arctan2(y - cy, x - cx))`` (to rounding), without
-    the n arctangents and the sort: a compiled pseudo-angle bucket pass.
+    The same value as ``arc_coverage(arctan2(y - cy, x - cx))`` (to rounding). Large
+    sets skip the n arctangents and the sort with a compiled pseudo-angle bucket pass;
+    small ones keep the sort, which is cheap there and needs no compiler loaded.
     """
+    if x.shape[0] <= COMPILED_FROM:
+        return arc_coverage(np.arctan2(y - cy, x - cx))
     from . import _arc_kernels
 
     return float(_arc_kernels.arc_coverage_about(x, y, float(cx), float(cy)))

@@ -169,3 +169,17 @@ def test_jit_falls_back_to_no_cache_where_none_can_be_written(monkeypatch):
     compiled = _jit.jit(twice)
     assert calls == [True, False]
     assert compiled(2.5) == 5.0
+
+
+def test_small_fits_do_not_load_the_compiler():
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np, gmpc\n"
+            "p = np.random.default_rng(0).normal(size=(500, 2))\n"
+            "gmpc.fit_circle(p); gmpc.fit_circle(p, method='minimum_zone')\n"
+            "gmpc.fit_line(p); gmpc.fit_line(p, method='minimum_zone')\n"
+            "print('numba' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
