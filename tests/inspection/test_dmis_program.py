@@ -97,7 +97,7 @@ def test_write_program_keeps_avail_for_other_names(plans, tmp_path):
 
     prog, _ = write_program(plans["quick"], tmp_path / "bore.avail")
     assert Path(prog).read_text() == plans["quick"].program
-    prog, _ = write_program(plans["quick"], tmp_path / "bore.DMIS")
+    prog, _ = write_program(plans["quick"], tmp_path / "bore_d.DMIS")
     assert Path(prog).read_text().startswith("DMISMN/")
 
 
