@@ -54,8 +54,11 @@ def _bucket_gap(x, y, cx, cy, nb):
     buckets are ranked by `_gap_key` on directions rebuilt from the pseudo-angles.
     Returns (p_from, p_to, key); key is 4 when every point has one direction.
     """
-    plo = np.full(nb, np.inf)
-    phi = np.full(nb, -np.inf)
+    plo = np.empty(nb)
+    phi = np.empty(nb)
+    for b in range(nb):
+        plo[b] = np.inf
+        phi[b] = -np.inf
     per = nb / 4.0
     for i in range(x.shape[0]):
         p = _pseudo_angle(x[i] - cx, y[i] - cy)
@@ -90,42 +93,38 @@ def _bucket_gap(x, y, cx, cy, nb):
 
 
 @jit
-def _with_pseudo_angles(x, y, cx, cy, pa, pb):
-    """A point with pseudo-angle pa and one with pb (the first of each)."""
-    i = j = -1
-    for k in range(x.shape[0]):
-        p = _pseudo_angle(x[k] - cx, y[k] - cy)
-        if p == pa and i < 0:
-            i = k
-        if p == pb and j < 0:
-            j = k
-    return i, j
+def _angle_between(pa, pb):
+    """The counter-clockwise angle from pseudo-angle pa to pb, in [0, 2 pi).
+
+    From the directions rebuilt from the pseudo-angles: each is within a few units in
+    the last place of the point's own direction, so the angle is exact to rounding.
+    """
+    ax, ay = _direction(pa)
+    bx, by = _direction(pb)
+    gap = math.atan2(ax * by - ay * bx, ax * bx + ay * by)
+    return gap + 2.0 * math.pi if gap < 0.0 else gap
 
 
 @jit
 def arc_gap(x, y, cx, cy):
     """The largest angular gap between the directions from (cx, cy) to the points.
 
-    Linear time: pseudo-angle buckets, then the exact angle between the two points
-    that bound the largest gap. With at least 2n buckets, one bucket spans less than
-    2 pi / n of angle, and the largest gap is at least that, so it lies between
-    buckets; a cache-friendly pass with n / 4 buckets settles most inputs first.
+    Linear time: pseudo-angle buckets, then the exact angle between the two
+    pseudo-angles that bound the largest gap between non-empty buckets. One bucket
+    spans at most 8 / nb radians (d(angle)/d(pseudo-angle) <= 2), so once the best
+    gap between buckets is at least that, no gap inside a bucket can be larger. A
+    cache-friendly pass with n / 4 buckets settles most unordered inputs; otherwise
+    4 n / 3 + 8 buckets always do, since the largest gap is at least 2 pi / n.
     """
     n = x.shape[0]
     if n < 2:
         return 2.0 * math.pi
     gap = 2.0 * math.pi
-    for nb in (max(8, n // 4), 2 * n + 8):
+    for nb in (max(8, n // 4), (4 * n) // 3 + 8):
         pa, pb, key = _bucket_gap(x, y, cx, cy, nb)
         if key >= 4.0:
             return 2.0 * math.pi
-        i, j = _with_pseudo_angles(x, y, cx, cy, pa, pb)
-        ax, ay = x[i] - cx, y[i] - cy
-        bx, by = x[j] - cx, y[j] - cy
-        gap = math.atan2(ax * by - ay * bx, ax * bx + ay * by)
-        if gap < 0.0:
-            gap += 2.0 * math.pi
-        # d(angle)/d(pseudo-angle) <= 2, so one bucket spans at most 8 / nb radians.
+        gap = _angle_between(pa, pb)
         if gap >= 8.0 / nb:
             return gap
     return gap

@@ -16,8 +16,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["enclose", "moments", "support_weights", "seed", "radii", "deviations_into",
-           "mcc_circle", "mcc_sphere"]
+__all__ = ["enclose", "moments", "support_weights", "hull_certificate", "seed", "radii",
+           "deviations_into", "mcc_circle", "mcc_sphere"]
 
 
 @jit
@@ -451,15 +451,70 @@ def radii(pts, origin, c):
 
 
 @jit
-def _certified(pts, origin, c, r, support):
-    """Whether origin + c lies in the hull of its contacts (weights >= 0, residual 0)."""
-    d = pts.shape[1]
+def _certified(pts, origin, c, r, support, tol):
+    """Whether origin + c lies in the hull of its contacts (weights >= 0, residual 0).
+
+    The contacts are the support first, then, where its weights fall short (a
+    support found on cospherical data may hold the centre just outside), any point
+    within `tol` of the sphere: Wolfe's nearest-point steps on the contact
+    directions, each adding the contact farthest along the shortfall and dropping
+    those whose weight turns negative. False when no contact lies beyond the
+    shortfall (then the centre is not optimal) or after 64 steps.
+    """
+    n, d = pts.shape
     if r <= 0.0 or support.size == 0:
         return False
-    u = np.empty((support.size, d))
-    for a in range(support.size):
+    u = np.empty((d + 1, d))
+    m = support.size
+    for a in range(m):
         for k in range(d):
             u[a, k] = (pts[support[a], k] - origin[k] - c[k]) / r
+    lim = (r - tol) * (r - tol) if r > tol else 0.0
+    x0, x1 = origin[0] + c[0], origin[1] + c[1]
+    x2 = origin[2] + c[2] if d == 3 else 0.0
+    for _ in range(64):
+        lam, miss = support_weights(u[:m])
+        if lam.size == 0:
+            return False
+        worst = 0
+        for a in range(1, m):
+            if lam[a] < lam[worst]:
+                worst = a
+        if lam[worst] < -1e-9:
+            if m <= 2:
+                return False
+            u[worst:m - 1] = u[worst + 1:m].copy()
+            m -= 1
+            continue
+        if miss <= 1e-9:
+            return True
+        if m > d:
+            return False
+        g = np.zeros(d)
+        for a in range(m):
+            for k in range(d):
+                g[k] += lam[a] * u[a, k]
+        best, arg = 0.0, -1
+        for i in range(n):
+            if _d2(pts, i, d, x0, x1, x2) < lim:
+                continue
+            t = 0.0
+            for k in range(d):
+                t += (pts[i, k] - origin[k] - c[k]) * g[k]
+            t /= r
+            if arg < 0 or t < best:
+                best, arg = t, i
+        if arg < 0 or best >= miss * miss - 1e-15:
+            return False
+        for k in range(d):
+            u[m, k] = (pts[arg, k] - origin[k] - c[k]) / r
+        m += 1
+    return False
+
+
+@jit
+def hull_certificate(u):
+    """Whether the origin lies in the hull of the rows of u (weights >= 0, residual 0)."""
     lam, miss = support_weights(u)
     return lam.size > 0 and lam.min() >= -1e-9 and miss <= 1e-9
 
@@ -535,7 +590,7 @@ def mcc_circle(pts, tol_rel, rr):
             return 1, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0, 0.0
     cx, cy = origin[0] + c[0], origin[1] + c[1]
     lo, hi = radii_into(pts, cx, cy, 0.0, rr)
-    ok = _certified(pts, origin, c, r, support)
+    ok = _certified(pts, origin, c, r, support, tol_rel * big)
     sup = np.full(3, -1, np.int64)
     sup[:support.size] = support
     rms = deviations_into(rr, hi)
@@ -618,7 +673,7 @@ def mcc_sphere(pts, tol_rel, rr):
             return 1, 0.0, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, -1, 0, False, 0.0
     x0, x1, x2 = origin[0] + c[0], origin[1] + c[1], origin[2] + c[2]
     lo, hi = radii_into(pts, x0, x1, x2, rr)
-    ok = _certified(pts, origin, c, r, support)
+    ok = _certified(pts, origin, c, r, support, tol_rel * big)
     sup = np.full(4, -1, np.int64)
     sup[:support.size] = support
     rms = deviations_into(rr, hi)

@@ -52,8 +52,7 @@ def _certified(e: np.ndarray, c: np.ndarray, r: float) -> bool:
     """Whether the centre lies in the hull of its contacts: the optimality condition."""
     if r <= 0.0:
         return False
-    lam, miss = _kernels().support_weights((e - c) / r)
-    return bool(lam.size and lam.min() >= -1e-9 and miss <= 1e-9)
+    return bool(_kernels().hull_certificate((e - c) / r))
 
 
 def _circle_2d(points: np.ndarray) -> CircleFit | None:
@@ -82,10 +81,19 @@ def _circle_2d(points: np.ndarray) -> CircleFit | None:
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
         contacts=tuple(Contact(index=i, role="outer", deviation=float(dev[i]))
                        for i in (s0, s1, s2) if i >= 0),
-        notes=() if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),))
+        notes=_notes(certified, () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)))
 
 
 _ALGORITHM = "Welzl on a working set checked against all points"
+_UNPROVEN = ("not certified: the centre could not be shown to lie in the hull of the "
+             "contacts (weights >= -1e-9, residual <= 1e-9), so the ball may not be the "
+             "smallest")
+
+
+def _notes(certified, notes) -> tuple[str, ...]:
+    return tuple(notes) if certified else (*notes, _UNPROVEN)
+
+
 _ARC_NOTE = ("the points span only {:.1f} degrees of the circle through them: the "
              "circumscribed circle is set by the chord of the arc, not by its curvature")
 
@@ -109,7 +117,7 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
     return circle_result(plane, c, [(i, "outer") for i in support],
                           method="minimum_circumscribed", kind="mcc",
                           algorithm=_ALGORITHM, iterations=passes, certified=certified,
-                          notes=notes)
+                          notes=_notes(certified, notes))
 
 
 def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:
@@ -153,4 +161,4 @@ def _sphere_result(centre, dev, rms, r_in, r_out, support, passes, certified, no
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
         contacts=tuple(Contact(index=int(i), role="outer", deviation=float(dev[i]))
                        for i in support),
-        notes=tuple(notes))
+        notes=_notes(certified, notes))

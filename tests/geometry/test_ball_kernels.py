@@ -112,6 +112,24 @@ def _angles(p, c):
     return np.arctan2(d[:, 1], d[:, 0])
 
 
+def test_mcc_sphere_certified_on_cospherical_points():
+    # 2e5 points on one sphere (seed found by search): the working set's own support
+    # holds the centre just outside its tetrahedron (a weight of about -5e-5), and
+    # only other points of the sphere, every one a contact, prove the ball optimal.
+    from gmpc.geometry import _ball_kernels
+
+    rng = np.random.default_rng(1)
+    p = rng.normal(size=(200_000, 3))
+    p = 12.7 * p / np.linalg.norm(p, axis=1)[:, None] + [5.0, 6.0, 7.0]
+    fit = gmpc.fit_sphere(p, method="minimum_circumscribed")
+    support = [c.index for c in fit.contacts]
+    u = (p[support] - fit.center) / fit.radius
+    assert not _ball_kernels.hull_certificate(u)
+    assert fit.certified
+    assert fit.radius == pytest.approx(12.7, rel=1e-14)
+    assert np.linalg.norm(p - fit.center, axis=1).max() <= fit.radius * (1 + 1e-15)
+
+
 @pytest.mark.parametrize("kind", ["random", "equal", "arc", "clustered", "duplicates"])
 def test_arc_coverage_kernel_matches_sorting(kind):
     rng = np.random.default_rng(["random", "equal", "arc", "clustered"].index(kind)
