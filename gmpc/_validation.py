@@ -98,16 +98,25 @@ def as_points(
             f"{name} must hold at least {min_points} points for {what}, got {n}."
         )
     if n:
-        # Two reductions answer finiteness (min and max propagate NaN and show
-        # infinities) and magnitude; the slow scan runs only to name the bad row.
-        low, high = float(arr.min()), float(arr.max())
-        if not (math.isfinite(low) and math.isfinite(high)):
-            finite = np.isfinite(arr)
-            row = int(np.argwhere(~finite)[0][0])
-            raise InvalidInputError(
-                f"{name} must be finite, but row {row} is {arr[row].tolist()}."
-            )
-        _check_range(max(-low, high), _extent(arr), name)
+        # For small arrays one dot product (vdot: no overflow warning) answers
+        # finiteness (NaN and infinities propagate) and bounds the magnitude: a finite
+        # sum of squares under the limit squared puts every coordinate within it.
+        # Otherwise (large arrays, where BLAS may go multi-threaded, strided ones, or
+        # a sum over the bound) min and max decide; the slow scan only names the bad row.
+        small = arr.size <= _DOT_CHECK_MAX and arr.flags.c_contiguous
+        flat = arr.reshape(-1)
+        ss = float(np.vdot(flat, flat)) if small else math.inf
+        big = 0.0
+        if not ss <= COORDINATE_LIMIT * COORDINATE_LIMIT:
+            low, high = float(arr.min()), float(arr.max())
+            if not (math.isfinite(low) and math.isfinite(high)):
+                finite = np.isfinite(arr)
+                row = int(np.argwhere(~finite)[0][0])
+                raise InvalidInputError(
+                    f"{name} must be finite, but row {row} is {arr[row].tolist()}."
+                )
+            big = max(-low, high)
+        _check_range(big, _extent(arr), name)
     min_distinct = min_points if min_distinct is None else min_distinct
     if min_distinct > 1:
         distinct = count_distinct(arr, at_least=min_distinct)
@@ -129,6 +138,9 @@ def as_points(
 # float64 range (about 1e-308 to 1e308) after squaring: real data are nowhere near.
 COORDINATE_LIMIT = 1e100
 EXTENT_FLOOR = 1e-100
+# Up to this many coordinates a dot product is the cheaper finiteness check (BLAS
+# stays single-threaded there); above it two reductions are as cheap and never wait.
+_DOT_CHECK_MAX = 8192
 
 
 def _extent(arr: np.ndarray) -> float:

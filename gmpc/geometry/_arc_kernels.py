@@ -12,7 +12,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["arc_gap", "quadrants_occupied", "arc_coverage_about", "chord_cover"]
+__all__ = ["arc_gap", "quadrants_occupied", "arc_coverage_about", "chord_cover",
+           "profile_pass"]
 
 
 @jit
@@ -46,30 +47,28 @@ def _direction(p):
 
 
 @jit
-def _bucket_gap(x, y, cx, cy, nb):
-    """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
-
-    Buckets keep only their least and greatest pseudo-angle, updated by min and max:
-    data-dependent branches here would cost more than the arithmetic. Gaps between
-    buckets are ranked by `_gap_key` on directions rebuilt from the pseudo-angles.
-    Returns (p_from, p_to, key); key is 4 when every point has one direction.
-    """
+def _empty_buckets(nb):
     plo = np.empty(nb)
     phi = np.empty(nb)
     for b in range(nb):
         plo[b] = np.inf
         phi[b] = -np.inf
-    per = nb / 4.0
-    for i in range(x.shape[0]):
-        p = _pseudo_angle(x[i] - cx, y[i] - cy)
-        b = min(int(p * per), nb - 1)
-        plo[b] = min(plo[b], p)
-        phi[b] = max(phi[b], p)
+    return plo, phi
+
+
+@jit
+def _scan_buckets(plo, phi):
+    """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
+
+    Gaps between buckets are ranked by `_gap_key` on directions rebuilt from the
+    pseudo-angles. Returns (p_from, p_to, key); key is 4 when every point has one
+    direction.
+    """
     first = -1
     last = -1
     best = -1.0
     pa = pb = 0.0
-    for b in range(nb):
+    for b in range(plo.size):
         if plo[b] == np.inf:
             continue
         if first < 0:
@@ -90,6 +89,23 @@ def _bucket_gap(x, y, cx, cy, nb):
     if key > best:
         best, pa, pb = key, phi[last], plo[first]
     return pa, pb, best
+
+
+@jit
+def _bucket_gap(x, y, cx, cy, nb):
+    """`_scan_buckets` of the points' pseudo-angles about (cx, cy) in nb buckets.
+
+    Buckets keep only their least and greatest pseudo-angle, updated by min and max:
+    data-dependent branches here would cost more than the arithmetic.
+    """
+    plo, phi = _empty_buckets(nb)
+    per = nb / 4.0
+    for i in range(x.shape[0]):
+        p = _pseudo_angle(x[i] - cx, y[i] - cy)
+        b = min(int(p * per), nb - 1)
+        plo[b] = min(plo[b], p)
+        phi[b] = max(phi[b], p)
+    return _scan_buckets(plo, phi)
 
 
 @jit
@@ -128,6 +144,45 @@ def arc_gap(x, y, cx, cy):
         if gap >= 8.0 / nb:
             return gap
     return gap
+
+
+@jit
+def profile_pass(pts, cx, cy, rr):
+    """Radii, their range and RMS about the largest, and the arc coverage, in one pass.
+
+    Fills rr with distance - r_out for the 2-D points about (cx, cy), where r_out is
+    the largest distance. Returns (r_in, r_out, rms, coverage). The first bucket pass
+    of `arc_gap` rides along with the distances; only when it cannot settle the gap
+    does `arc_gap` run on its own.
+    """
+    n = pts.shape[0]
+    nb = max(8, n // 4)
+    plo, phi = _empty_buckets(nb)
+    per = nb / 4.0
+    lo, hi = math.inf, -math.inf
+    for i in range(n):
+        dx, dy = pts[i, 0] - cx, pts[i, 1] - cy
+        d = math.sqrt(dx * dx + dy * dy)
+        rr[i] = d
+        lo = min(lo, d)
+        hi = max(hi, d)
+        p = _pseudo_angle(dx, dy)
+        b = min(int(p * per), nb - 1)
+        plo[b] = min(plo[b], p)
+        phi[b] = max(phi[b], p)
+    ss = 0.0
+    for i in range(n):
+        rr[i] -= hi
+        ss += rr[i] * rr[i]
+    gap = 2.0 * math.pi
+    if n >= 2:
+        pa, pb, key = _scan_buckets(plo, phi)
+        if key < 4.0:
+            gap = _angle_between(pa, pb)
+            if gap < 8.0 / nb:
+                pa, pb, key = _bucket_gap(pts[:, 0], pts[:, 1], cx, cy, (4 * n) // 3 + 8)
+                gap = _angle_between(pa, pb)
+    return lo, hi, math.sqrt(ss / n), 2.0 * math.pi - gap
 
 
 @jit

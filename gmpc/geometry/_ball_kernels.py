@@ -571,31 +571,28 @@ def _nearly_collinear(pts):
 
 
 @jit
-def mcc_circle(pts, tol_rel, rr):
-    """Everything the minimum circumscribed circle of 2-D points needs, in one call.
+def mcc_circle(pts, tol_rel):
+    """The minimum circumscribed circle of 2-D points and its certificate, in one call.
 
-    Fills rr with the deviations (distance - r_out). Returns (status, cx, cy, r_in,
-    r_out, s0, s1, s2, passes, certified, kx, ky, rms), scalars only (boxing an array
-    costs more than this whole kernel on small inputs): status 1 means nearly
-    collinear data (the caller decides with its careful path), 2 no convergence;
-    s0..s2 are the contacts (-1 unused); (kx, ky) is the algebraic (Kasa) centre.
+    Returns (status, cx, cy, s0, s1, s2, passes, certified, kx, ky), scalars only
+    (boxing an array costs more than this whole kernel on small inputs): status 1
+    means nearly collinear data (the caller decides with its careful path), 2 no
+    convergence; s0..s2 are the contacts (-1 unused); (kx, ky) is the algebraic (Kasa)
+    centre. The radii come from `_arc_kernels.profile_pass`, with the arc coverage.
     """
     origin = pts[0].copy()
     arg, big, kc = seed(pts, origin, True)
     c, r, support, passes = enclose_from(pts, origin, tol_rel * big, arg, 200)
     if passes < 0:
-        return 2, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0, 0.0
+        return 2, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0
     if not _spans_plane(pts, support, r):
         if _nearly_collinear(pts):
-            return 1, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0, 0.0
-    cx, cy = origin[0] + c[0], origin[1] + c[1]
-    lo, hi = radii_into(pts, cx, cy, 0.0, rr)
+            return 1, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0
     ok = _certified(pts, origin, c, r, support, tol_rel * big)
     sup = np.full(3, -1, np.int64)
     sup[:support.size] = support
-    rms = deviations_into(rr, hi)
-    return (0, cx, cy, lo, hi, sup[0], sup[1], sup[2], passes, ok, origin[0] + kc[0],
-            origin[1] + kc[1], rms)
+    return (0, origin[0] + c[0], origin[1] + c[1], sup[0], sup[1], sup[2], passes, ok,
+            origin[0] + kc[0], origin[1] + kc[1])
 
 
 @jit

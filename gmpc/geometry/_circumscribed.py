@@ -57,26 +57,25 @@ def _certified(e: np.ndarray, c: np.ndarray, r: float) -> bool:
 
 def _circle_2d(points: np.ndarray) -> CircleFit | None:
     """The compiled path for 2-D input; None when the data are nearly collinear."""
-    rr = np.empty(points.shape[0])
-    (status, cx, cy, r_in, r_out, s0, s1, s2, passes, certified, kx, ky,
-     rms) = _kernels().mcc_circle(points, rounding_tol(1.0), rr)
+    (status, cx, cy, s0, s1, s2, passes, certified, kx,
+     ky) = _kernels().mcc_circle(points, rounding_tol(1.0))
     if status == 1:
         return None
     if status == 2:
         raise ConvergenceError("the minimum circumscribed ball did not converge.")
     from . import _arc_kernels as arc
 
+    n = points.shape[0]
+    dev = np.empty(n)
+    r_in, r_out, rms, cover = arc.profile_pass(points, cx, cy, dev)
     # Coverage about the circle through the points (algebraic fit), not about the
     # circumscribed centre, which always sees an arc's chord as a diameter.
-    x, y = points[:, 0], points[:, 1]
-    chord = arc.chord_cover(x, y, kx, ky)
-    n = points.shape[0]
-    dev = rr
+    chord = arc.chord_cover(points[:, 0], points[:, 1], kx, ky)
     return CircleFit(
         method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
         center=owned(np.array([cx, cy])), radius=r_out, inner_radius=r_in, outer_radius=r_out,
         normal=None, form_error=r_out - r_in, deviations=owned(dev), rms=rms,
-        arc_coverage=arc.arc_coverage_about(x, y, cx, cy),
+        arc_coverage=cover,
         covariance=None, parameter_names=("center_x", "center_y", "radius"),
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
         contacts=tuple(Contact(index=i, role="outer", deviation=float(dev[i]))

@@ -33,6 +33,11 @@ __all__ = [
 ]
 
 
+# Below this many points the numpy paths are as fast as a compiled pass, and a first
+# call does not pay for loading numba (about 0.2-0.5 s) and its cached kernels.
+COMPILED_FROM = 4096
+
+
 def centre_and_scale(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
     """Return (centroid, scale, scaled) with scaled = (points - centroid) / scale.
 
@@ -40,6 +45,11 @@ def centre_and_scale(points: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]
     spread; CMM data sit far from the origin with tiny deviations, and solving in
     these coordinates keeps every step at the float64 limit.
     """
+    if points.shape[0] > COMPILED_FROM and points.flags.c_contiguous:
+        from . import _centre_kernels
+
+        centroid, scale, q = _centre_kernels.centre_and_scale(points)
+        return centroid, float(scale), q
     # Averaging offsets from one data point keeps the centroid's rounding error
     # relative to the spread of the data rather than to its distance from the origin.
     ref = points[0]
@@ -306,11 +316,6 @@ def _solve_step(a, g, lam, x, r, jac):
     diag = np.diag(a).copy()
     diag[diag == 0] = 1.0
     return np.linalg.solve(a + lam * np.diag(diag), -g)
-
-
-# Below this many points the numpy paths are as fast as a compiled pass, and a first
-# call does not pay for loading numba (about 0.2-0.5 s) and its cached kernels.
-COMPILED_FROM = 4096
 
 
 def arc_coverage_about(x: np.ndarray, y: np.ndarray, cx: float, cy: float) -> float:

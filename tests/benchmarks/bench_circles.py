@@ -46,6 +46,10 @@ def t_ms(func, repeat=5, min_time=0.05) -> float:
     return 1e3 * median_time(func, repeat=repeat, min_time=min_time)
 
 
+def _met(ok: bool) -> str:
+    return "yes" if ok else "not met"
+
+
 def lp_ms(g, f) -> float:
     ipm = t_ms(lambda: compact_lp(g, f, "highs-ipm"), repeat=3, min_time=0)
     if g.shape[0] > 100_000:
@@ -86,7 +90,7 @@ def kinds_table(rng) -> list[list[str]]:
         g, f = kasa_linearised(pts)
         t_lp = lp_ms(g, f)
         rows.append([kind, f"{t:.1f}", f"{t_lp:.0f}", f"{t_lp / t:.0f}x",
-                     f"{fit.form_error * 1e3:.2f}"])
+                     f"{fit.form_error * 1e3:.2f}", _met(t_lp / t >= 50)])
         print(rows[-1], flush=True)
     return rows
 
@@ -116,9 +120,12 @@ def mic_table(rng) -> list[list[str]]:
         t_mz = t_ms(lambda pts=pts: gmpc.fit_circle(pts, method="minimum_zone"), repeat=rep)
         t_lp = (t_ms(lambda pts=pts: mic_lp(pts), repeat=3, min_time=0) if n >= 100_000
                 else math.nan)
+        met = [t < 2.0] if n <= 1000 else [t_lp / t >= 50]
+        if n >= 1_000_000:
+            met.append(t <= 2 * t_mz)
         rows.append([f"{n:.0e}" if n > 1000 else str(n), f"{t:.2f}", f"{t_mz:.2f}",
                      f"{t / t_mz:.2f}", "-" if math.isnan(t_lp) else f"{t_lp:.0f}",
-                     "-" if math.isnan(t_lp) else f"{t_lp / t:.0f}x"])
+                     "-" if math.isnan(t_lp) else f"{t_lp / t:.0f}x", _met(all(met))])
         print(rows[-1], flush=True)
     return rows
 
@@ -144,7 +151,8 @@ def mcc_table(rng) -> list[list[str]]:
             lambda ball=ball: geom3.Sphere3.from_min_enclosing(ball)],
             samples=31 if n < 1e6 else 9))
         rows.append([f"{n:.0e}", f"{t:.3f}", f"{te:.3f}", f"{t / te:.1f}",
-                     f"{ts:.3f}", f"{tes:.3f}", f"{ts / tes:.1f}"])
+                     _met(t <= 2 * te), f"{ts:.3f}", f"{tes:.3f}", f"{ts / tes:.1f}",
+                     _met(ts <= 2 * tes)])
         print(rows[-1], flush=True)
     return rows
 
@@ -170,7 +178,7 @@ def small_table(rng) -> list[list[str]]:
     for name, (ours, theirs) in peers.items():
         t, te = (1e3 * x for x in paired_medians([ours, theirs]))
         rows.append([f"least squares {name}", f"{t:.3f}", f"{te:.3f}", f"{t / te:.1f}",
-                     "2x engeom", "yes" if t <= 2 * te else "no"])
+                     "2x engeom", _met(t <= 2 * te)])
     for name, call in (("minimum-zone roundness",
                         lambda: gmpc.fit_circle(ring, method="minimum_zone")),
                        ("minimum-zone straightness",
@@ -179,7 +187,7 @@ def small_table(rng) -> list[list[str]]:
                         lambda: gmpc.fit_plane(plate, method="minimum_zone"))):
         assert call().certified
         t = 1e3 * paired_medians([call])[0]
-        rows.append([name, f"{t:.3f}", "-", "-", "0.3 ms", "yes" if t <= 0.3 else "no"])
+        rows.append([name, f"{t:.3f}", "-", "-", "0.3 ms", _met(t <= 0.3)])
     for row in rows:
         print(row, flush=True)
     return rows
@@ -204,7 +212,8 @@ and 1e-9 (spheres).
 
 LP: one linearised Chebyshev LP (HiGHS), a lower bound on the LP route. Goal: 50x.
 
-{markdown_table(["profile", "gmpc default (ms)", "LP (ms)", "LP / gmpc", "zone (um)"], kinds)}
+{markdown_table(["profile", "gmpc default (ms)", "LP (ms)", "LP / gmpc", "zone (um)",
+                 "50x met"], kinds)}
 
 ### Small calls (n = 100)
 
@@ -212,8 +221,10 @@ LP: one linearised Chebyshev LP (HiGHS), a lower bound on the LP route. Goal: 50
 
 ### Minimum circumscribed circle and sphere against engeom
 
-{markdown_table(["n", "gmpc circle (ms)", "engeom circle (ms)", "gmpc / engeom",
-                 "gmpc sphere (ms)", "engeom sphere (ms)", "gmpc / engeom"], mcc)}
+Goal: no slower than twice engeom at every n.
+
+{markdown_table(["n", "gmpc circle (ms)", "engeom circle (ms)", "gmpc / engeom", "met",
+                 "gmpc sphere (ms)", "engeom sphere (ms)", "gmpc / engeom", "met"], mcc)}
 
 ### Maximum inscribed circle (lobed profile)
 
@@ -222,7 +233,7 @@ route. Goals: under 2 ms up to n = 1000; 50x the LP at 1e5 and above; at 1e6 no 
 than twice minimum-zone roundness.
 
 {markdown_table(["n", "gmpc MIC (ms)", "gmpc MZ roundness (ms)", "MIC / MZ", "LP (ms)",
-                 "LP / MIC"], mic)}
+                 "LP / MIC", "goal met"], mic)}
 """
     print(body)
     write_section("minzone-kinds", body)

@@ -36,6 +36,28 @@ def _one_sentence(msg: str) -> None:
     assert msg.count(". ") == 0, msg  # one sentence
 
 
+@pytest.mark.parametrize("layout", ["contiguous", "strided"])
+def test_coordinate_limit_is_exact_on_both_validation_paths(layout):
+    # The fast path bounds the magnitude by one sum of squares; where that sum is
+    # over the limit squared (many coordinates near the limit, or one beyond it) the
+    # exact maximum decides. Points at the limit pass; just beyond it they fail.
+    from gmpc._validation import COORDINATE_LIMIT, as_points
+
+    def check(pts):
+        pts = np.asarray(pts, dtype=float)
+        if layout == "strided":
+            pts = np.column_stack([pts, np.zeros(len(pts))])[:, :2]
+            assert not pts.flags.c_contiguous
+        return as_points(pts, copy=False)
+
+    at = COORDINATE_LIMIT
+    assert check([[at, -at], [-at, at], [0.0, 1.0]]).shape == (3, 2)
+    with pytest.raises(InvalidInputError, match=r"within \+-1e\+100, got one of magnitude"):
+        check([[1.0000001 * at, 0.0], [0.0, 1.0]])
+    with pytest.raises(InvalidInputError, match="must be finite, but row 1"):
+        check([[at, at], [np.inf, 0.0]])
+
+
 @pytest.mark.parametrize("feature", FITS)
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_non_finite(feature, bad):
