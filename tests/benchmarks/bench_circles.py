@@ -1,9 +1,11 @@
 """Circle evaluators on several profile kinds, MIC and MCC speed, and small calls.
 
-Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_circles.py``. BLAS is pinned to
-one thread. Every row is measured side by side with its baseline in the same run, and
-every timed gmpc call is checked for the work it did (certified, and the same radius
-as the peer to 1e-12 where a peer computes the same thing). The table goes to the
+Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_circles.py``. BLAS and engeom's
+rayon pool are pinned to one thread (a shared machine makes threads wait; one core on
+each side is the fair comparison). Every row is measured side by side with its
+baseline in the same run, and every timed gmpc call is checked for the work it did
+(certified, and the same radius as the peer to 1e-12 where a peer computes the same
+thing). The table goes to the
 `minzone-kinds` section of docs/benchmarks.md.
 
 Baselines:
@@ -20,7 +22,8 @@ from __future__ import annotations
 
 import os
 
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
+             "RAYON_NUM_THREADS"):
     os.environ[_var] = "1"
 
 import math  # noqa: E402
@@ -202,7 +205,7 @@ def main() -> None:
     mic = mic_table(rng)
     body = f"""## Circle evaluators: profile kinds, MIC, MCC, small calls (`bench_circles.py`)
 
-One run on {machine_line()}, BLAS pinned to one thread, load average {load:.1f} at the
+One run on {machine_line()}, BLAS and engeom pinned to one thread, load average {load:.1f} at the
 start (other jobs shared the machine): medians; read the ratios, which are measured side
 by side. Every timed gmpc result was certified (proven
 global for minimum zone and MIC), and MCC radii matched engeom's to 1e-12 (circles)

@@ -5,16 +5,23 @@ the Jacobian, tests/geometry/_constructed.py) and against NIST's reference pairs
 is the median of repeated calls, all in one run on one machine. Requires the `bench`
 extra: ``pip install ".[bench]"``.
 
-Run: ``python tests/benchmarks/bench_leastsq.py``
+Run: ``python tests/benchmarks/bench_leastsq.py``. BLAS and engeom's rayon pool are
+pinned to one thread, so every peer runs on one core.
 """
 
 from __future__ import annotations
 
-import math
-import sys
-from pathlib import Path
+import os
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
+             "RAYON_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import math  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
@@ -140,7 +147,8 @@ def _fmt_t(t):
 def main() -> None:
     rng = np.random.default_rng(20261214)
     sizes = [1_000, 100_000, 1_000_000]
-    lines = [f"Measured on {machine_line()}. Errors are the largest of the centre and "
+    lines = [f"Measured on {machine_line()}, BLAS and engeom pinned to one thread, load "
+             f"average {os.getloadavg()[0]:.1f} at the start. Errors are the largest of the centre and "
              "radius (circle) or normal and offset (plane) errors against the known "
              "answer, in mm; times are medians."]
 
