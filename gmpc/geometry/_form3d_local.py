@@ -312,9 +312,12 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
             newton_tried.add(key)
             cand, lam, mu, resid, ok = _newton(chart, kind, o, i, lam, mu)
         r_all = cand.radii()
+        # Newton may settle a subset of the true contacts at a distant, worse KKT point:
+        # only an improvement counts, and only an improvement outside the region exits.
+        ok = ok and objective(r_all[w], kind) <= objective(chart.radii(w), kind) + 4 * tol
         if ok and inside is not None and not inside(cand):
             raise RegionExit(cand)
-        if ok and objective(r_all[w], kind) <= objective(chart.radii(w), kind) + 4 * tol:
+        if ok:
             chart = cand
         else:
             r_all = chart.radii()

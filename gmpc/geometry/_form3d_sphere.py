@@ -132,6 +132,13 @@ def _sphere(points: np.ndarray, kind: str, max_offset) -> SphereFit:
 def _outside(q, c_ref, kind: str, region: float):
     if kind == "mic":
         cap = _cap_half_angle(q, c_ref)
+        if cap > 90.0:
+            return DegenerateGeometryError(
+                f"the points do not bound an inscribed sphere in the feasible region: "
+                f"they surround the least-squares centre, but {q.shape[0]} points leave "
+                f"room for an empty sphere that keeps growing until its centre is more "
+                f"than max_offset={region:.6g} from it; give more points or a larger "
+                "max_offset.")
         return DegenerateGeometryError(
             f"the points do not bound an inscribed sphere: they cover a cap of "
             f"{cap:.1f} degrees half-angle about the least-squares centre, and an empty "

@@ -55,6 +55,22 @@ def test_cylindricity_json(tmp_path):
     assert set(contacts) <= {c["index"] for c in out["contacts"]}
 
 
+def test_cylindricity_qif(tmp_path):
+    pts, width, _ = constructed_cylinder(np.random.default_rng(10), "mz",
+                                         offset=(300.0, 40.0, -20.0))
+    path = _write(tmp_path / "cyl.csv", pts)
+    qif = tmp_path / "cyl.qif"
+    res = run("fit", "cylinder", path, "-m", "minimum-zone", "--tolerance", 2 * width,
+              "--qif", qif)
+    assert res.exit_code == 0, res.output
+    assert_valid(qif)
+    root = etree.parse(str(qif)).getroot()
+    value = float(root.find(".//q:CylindricityCharacteristicMeasurement/q:Value", NS).text)
+    assert abs(value - width) <= 1e-9 * width
+    res = run("fit", "cylinder", path, "-m", "minimum-zone", "--tolerance", 0.5 * width)
+    assert res.exit_code == 4, res.output
+
+
 def test_hole_size_by_inscribed_cylinder_with_qif(bore, tmp_path):
     path, radius, _ = bore
     qif = tmp_path / "bore.qif"

@@ -50,8 +50,11 @@ def _place(rng, pts, offset):
 
 
 def constructed_cylinder(rng, kind, *, n=200, radius=10.0, width=0.02, length=30.0,
-                         offset=(0.0, 0.0, 0.0)):
-    """(points, value, contact indices): value = zone width (mz) or radius (mic, mcc)."""
+                         offset=(0.0, 0.0, 0.0), with_axis=False):
+    """(points, value, contact indices): value = zone width (mz) or radius (mic, mcc).
+
+    With `with_axis`, also the constructed axis as (point, unit direction).
+    """
     k = {"mz": 3, "mic": 5, "mcc": 5}[kind]
     for _ in range(10_000):
         phi = rng.uniform(0, 2 * np.pi, 2 * k if kind == "mz" else k)
@@ -86,7 +89,9 @@ def constructed_cylinder(rng, kind, *, n=200, radius=10.0, width=0.02, length=30
     pts = pts[order]
     contacts = np.flatnonzero(order < phi.size)
     value = width if kind == "mz" else radius
-    moved, _ = _place(rng, pts, np.asarray(offset))
+    moved, rot = _place(rng, pts, np.asarray(offset, dtype=float))
+    if with_axis:
+        return moved, value, contacts, (np.asarray(offset, dtype=float), rot[:, 2])
     return moved, value, contacts
 
 
