@@ -52,8 +52,15 @@ def _prepare(kind: str, points, fit, method: str, unit: str, *, min_points: int)
     return (pts, fit, ls) + deviation_scale(unit)
 
 
-def _map(fig, ax, x, y, dev, half, *, periodic: float | None, dev_unit: str, label: str):
-    """Filled contours of `dev` over (x, y), the colour scale spanning -half..half."""
+def _map(fig, ax, x, y, dev, half, *, periodic: float | None, dev_unit: str, label: str,
+         x_scale: float = 1.0):
+    """Filled contours of `dev` over (x, y), the colour scale spanning -half..half.
+
+    The mesh is built with x multiplied by `x_scale`, which makes lengths along x and y
+    comparable (degrees of angle to millimetres of arc on a cylinder): in a mesh
+    stretched along x every triangle is a sliver, and the border-sliver mask below
+    would eat through the whole map.
+    """
     from matplotlib.tri import TriAnalyzer, Triangulation
 
     xs, ys, ds = x, y, dev
@@ -63,12 +70,15 @@ def _map(fig, ax, x, y, dev, half, *, periodic: float | None, dev_unit: str, lab
         ys = np.concatenate([y, y, y])
         ds = np.concatenate([dev, dev, dev])
     try:
-        tri = Triangulation(xs, ys)
+        mesh = Triangulation(xs * x_scale, ys)
     except (ValueError, RuntimeError) as exc:
         raise InvalidInputError(f"points: a deviation map needs points spread over the "
                                 f"surface ({exc}).") from None
     # Slivers along the edges of the point set would smear colour across the border.
-    tri.set_mask(TriAnalyzer(tri).get_flat_tri_mask(min_circle_ratio=0.02))
+    mask = TriAnalyzer(mesh).get_flat_tri_mask(min_circle_ratio=0.02, rescale=False)
+    if periodic is not None:
+        mask |= _across_gaps(xs[mesh.triangles], x, y, periodic)
+    tri = Triangulation(xs, ys, triangles=mesh.triangles, mask=mask)
     levels = np.linspace(-half, half, 13) if half > 0 else 13
     cs = ax.tricontourf(tri, ds, levels=levels, cmap="RdBu_r", vmin=-half, vmax=half)
     cs.set_gid("surface")
@@ -78,6 +88,25 @@ def _map(fig, ax, x, y, dev, half, *, periodic: float | None, dev_unit: str, lab
     bar.set_ticks(ticks, labels=[f"{t:.3g}" for t in ticks])
     bar.set_label(f"{label} ({dev_unit})")
     return cs
+
+
+def _across_gaps(tx: np.ndarray, x: np.ndarray, y: np.ndarray, period: float) -> np.ndarray:
+    """Triangles (vertex x in rows of `tx`) that bridge an unmeasured band of angles.
+
+    A band counts as unmeasured when no point lies in it over more than six times the
+    points' mean spacing on the developed surface (a half-bore's open side); colour
+    interpolated across it would show deviations nobody measured.
+    """
+    u = np.unique(np.mod(x, period))
+    gaps = np.diff(np.append(u, u[0] + period))
+    spacing = np.sqrt(period * max(float(np.ptp(y)), 1e-300) / x.shape[0])
+    big = np.flatnonzero(gaps > max(6.0 * spacing, period / 36.0))
+    lo, hi = tx.min(axis=1), tx.max(axis=1)
+    out = np.zeros(tx.shape[0], dtype=bool)
+    for k in big:
+        for shift in (-2.0 * period, -period, 0.0, period, 2.0 * period):
+            out |= (lo <= u[k] + shift) & (hi >= u[k] + gaps[k] + shift)
+    return out
 
 
 def _finish(fig, ax, what, fit, ls, factor, dev_unit, unit, title, path):
@@ -142,7 +171,7 @@ def plot_cylindricity(points: Any, *, method: str = "minimum_zone", fit: Any = N
     fig = new_figure(8.0, 5.0)
     ax = fig.add_subplot()
     _map(fig, ax, ang, z, dev, half, periodic=360.0, dev_unit=dev_unit,
-         label="radial deviation from the mid-radius")
+         label="radial deviation from the mid-radius", x_scale=np.radians(fit.radius))
     ax.plot(ang, z, ".", color="k", ms=2.5, ls="none", label=f"points ({fit.n_points})",
             gid="data")
     _contacts(ax, fit, ang, z)

@@ -86,6 +86,29 @@ def test_sphere_map(tmp_path, cap):
     assert abs((hi - lo) - fit.form_error * 1000) <= 1e-9
 
 
+def _filled_fraction(fig, width, height):
+    """The area the filled contours cover inside x in [0, width], over width * height."""
+    total = 0.0
+    for path in artist(fig, "surface").get_paths():
+        for poly in path.to_polygons(closed_only=True):
+            x, y = np.clip(poly[:, 0], 0.0, width), poly[:, 1]
+            total += 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
+    return abs(total) / (width * height)
+
+
+@pytest.mark.parametrize("arc_deg", [360, 180])
+def test_the_map_covers_what_was_measured_and_nothing_else(arc_deg):
+    # 3000 points: in a mesh built on degrees against millimetres every triangle is a
+    # sliver and the border mask once emptied 84 % of a full bore's map; across a
+    # half-bore's open side the map once showed colour where nothing was measured.
+    rng = np.random.default_rng(5)
+    pts = bore(rng, n=3000, arc=np.radians(arc_deg))
+    fig = reports.plot_cylindricity(pts)
+    _, z = artist(fig, "data").get_data()
+    covered = _filled_fraction(fig, 360.0, float(np.ptp(z)))
+    assert abs(covered - arc_deg / 360) <= 0.03, covered
+
+
 def test_half_bore_map_and_bad_fit():
     pts = bore(np.random.default_rng(3), arc=np.pi)
     fig = reports.plot_cylindricity(pts)
