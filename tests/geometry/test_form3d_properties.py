@@ -189,3 +189,31 @@ def test_results_serialise():
     d = fit.to_dict()
     assert d["method"] == "minimum_zone" and d["notes"] and len(d["contacts"]) == 6
     assert "CylinderFit(" in repr(fit)
+
+
+def test_a_sparse_short_set_has_a_smaller_enclosing_cylinder_far_outside_the_region():
+    # Four rings of five points (radius 10, 10 long, random angles): the circumscribed
+    # cylinder about the rings' own axis is certified in the region, while an axis
+    # tilted by 81 degrees (found by a 300-start Nelder-Mead search, refined here from
+    # its end point) encloses every point in a cylinder 1 % thinner. Hence the region.
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(11)
+    length = rng.choice([10.0, 20.0, 40.0])
+    pts = np.vstack([np.column_stack([10 * np.cos(p), 10 * np.sin(p),
+                                      np.full(5, length * k / 3)])
+                     for k in range(4) for p in [rng.uniform(0, 2 * np.pi, 5)]])
+    fit = gmpc.fit_cylinder(pts, method="minimum_circumscribed")
+    assert fit.certified and abs(fit.radius - 10.0) <= 1e-12 * 10
+
+    def enclosing(v):
+        d = np.array([v[2], v[3], 1.0])
+        return np.linalg.norm(np.cross(pts - [v[0], v[1], 0.0], d / np.linalg.norm(d)),
+                              axis=1).max()
+
+    far = minimize(enclosing, [41.08, -1.177, -6.257, 0.1802], method="Nelder-Mead",
+                   options={"xatol": 1e-10, "fatol": 1e-12, "maxfev": 4000})
+    tilt = np.degrees(np.arctan(np.hypot(far.x[2], far.x[3])))
+    assert far.fun <= 0.99 * fit.radius and tilt > 80
+    with pytest.raises(DegenerateGeometryError, match="max_offset=20"):
+        gmpc.fit_cylinder(pts, method="minimum_circumscribed", max_offset=20)
