@@ -217,3 +217,28 @@ def test_a_sparse_short_set_has_a_smaller_enclosing_cylinder_far_outside_the_reg
     assert far.fun <= 0.99 * fit.radius and tilt > 80
     with pytest.raises(DegenerateGeometryError, match="max_offset=20"):
         gmpc.fit_cylinder(pts, method="minimum_circumscribed", max_offset=20)
+
+
+def test_what_is_not_proved_is_said():
+    # A round blob is no line: its axis direction is not bounded by its length.
+    blob = np.random.default_rng(1).normal(size=(50, 3))
+    fit = gmpc.fit_line(blob, method="minimum_zone")
+    assert not fit.certified
+    assert fit.notes[0].startswith("locally optimal: the points are not long enough")
+    # Sparse cylinders of 8 points: some results are proved, some only local; each
+    # uncertified one says which it is, and every certified one says "global".
+    said = {True: 0, False: 0}
+    for seed in range(10):
+        pts = sector_cylinder(np.random.default_rng(seed), 8, form=0.01)
+        for m in CYL:
+            try:
+                fit = gmpc.fit_cylinder(pts, method=m)
+            except DegenerateGeometryError as exc:
+                assert "max_offset" in str(exc)
+                continue
+            said[fit.certified] += 1
+            if fit.certified:
+                assert fit.notes[0].startswith("global in the feasible region")
+            else:
+                assert fit.notes[0].startswith(("locally optimal", "not proved optimal"))
+    assert said[False] >= 1 and said[True] >= 10, said
