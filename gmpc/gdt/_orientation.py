@@ -21,7 +21,11 @@ line or axis        cylinder        plane        (not defined) / 0   90 - alpha
 line or axis        cylinder        axis         0 / (not defined)   alpha
 ==================  ==============  ===========  ==================  ==============
 
-An angle of 0 fixes the zone; any other leaves it one rotation about the datum direction.
+An angle of 0 fixes the zone; any other leaves it one rotation about the datum direction,
+unless a second datum (`secondary`, the next compartment of the feature control frame)
+fixes that rotation too: the zone's planes are then also perpendicular to the secondary
+datum plane (or contain the secondary axis), and the value is the width along one fixed
+normal.
 """
 
 from __future__ import annotations
@@ -84,10 +88,33 @@ def _toleranced(points: Any, feature: str, axis: str, sections: Any):
     return ax.points, ax.direction, ax, (ax.note,)
 
 
+def _secondary_normal(d: np.ndarray, s: np.ndarray, gamma: float, own: np.ndarray,
+                      label: str) -> np.ndarray:
+    """The zone normal at `gamma` to `d` and perpendicular to `s` (the secondary datum).
+
+    Of the two such normals (mirror images about `d`), the one nearer the feature's own
+    normal `own`: the zone turned as the feature nominally is.
+    """
+    if abs(float(d @ s)) > 1e-9:
+        raise InvalidInputError(f"secondary datum {label} must be perpendicular to the "
+                                "datum (two datums of one reference frame are).")
+    w = np.cross(s, d)
+    w /= np.linalg.norm(w)
+    if float(own @ d) < 0:
+        own = -own
+    if float(own @ w) < 0:
+        w = -w
+    return math.cos(gamma) * d + math.sin(gamma) * w
+
+
 def _orientation(kind: str, points: Any, datum: Any, *, feature: str, alpha: float,
                  tolerance: Any, diameter: bool, axis: str, sections: Any,
-                 uncertainty: Any, coverage_factor: float):
+                 uncertainty: Any, coverage_factor: float, secondary: Any = None):
     datum = as_datum(datum)
+    second = None if secondary is None else as_datum(secondary)
+    if second is not None and diameter:
+        raise InvalidInputError("secondary applies to a zone of two parallel planes "
+                                "(diameter=False): a cylindrical zone has no turn to fix.")
     feature = check_option(feature, name="feature", choices=ORIENTED_FEATURES)
     if feature == "plane" and diameter:
         raise InvalidInputError("diameter=True (a cylindrical zone) applies to lines and "
@@ -120,6 +147,14 @@ def _orientation(kind: str, points: Any, datum: Any, *, feature: str, alpha: flo
             notes=notes)
     if gamma == 0.0:
         pz = width_along(pts, d)
+    elif second is not None:
+        ref = own
+        if feature != "plane":
+            # A line's zone normal lies across it: its own "normal" for the choice of
+            # the mirror image is the component of the secondary's cross product.
+            ref = np.cross(second.direction, own)
+        pz = width_along(pts, _secondary_normal(d, second.direction, gamma, ref,
+                                                second.label))
     else:
         ref = own
         if feature != "plane":
@@ -135,7 +170,8 @@ def _orientation(kind: str, points: Any, datum: Any, *, feature: str, alpha: flo
     zone = Zone(shape="two_planes", size=pz.width, point=point, direction=pz.normal)
     return tolerance_result(
         characteristic=kind, feature=feature, value=pz.width, tolerance=tol, zone=zone,
-        deviations=pz.deviations, contacts=pz.contacts, datums=(datum.label,),
+        deviations=pz.deviations, contacts=pz.contacts,
+        datums=(datum.label,) + (() if second is None else (second.label,)),
         certified=pz.certified, algorithm=pz.algorithm, notes=notes,
         uncertainty=u_exp, coverage_factor=cf)
 
@@ -149,6 +185,13 @@ _DOC = """
         of a hole or shaft, whose axis is derived from them.
     datum : Datum
         The datum plane or axis, for example ``frame.A`` from :func:`datum_frame`.{extra}
+    secondary : Datum, optional
+        A second datum of the same frame, perpendicular to `datum`, that fixes the
+        zone's turn about `datum`'s direction: the zone's planes are also perpendicular
+        to a secondary datum plane (contain a secondary axis). For example the line
+        elements of a side face measured in a section parallel to the top A,
+        perpendicular to datum B: ``perpendicularity(line, frame.B, feature="line",
+        secondary=frame.A)``. Two planes only.
     feature : str
         ``"plane"``, ``"line"``, ``"hole"`` or ``"shaft"``.
     tolerance : float, optional
@@ -176,31 +219,34 @@ _DOC = """
 def parallelism(points: Any, datum: Any, *, feature: str = "plane",
                 tolerance: float | None = None, diameter: bool = False,
                 axis: str = "median_line", sections: Any = None,
-                uncertainty: float | None = None, coverage_factor: float = 2.0):
+                uncertainty: float | None = None, coverage_factor: float = 2.0,
+                secondary: Any = None):
     return _orientation("parallelism", points, datum, feature=feature, alpha=0.0,
                         tolerance=tolerance, diameter=diameter, axis=axis,
                         sections=sections, uncertainty=uncertainty,
-                        coverage_factor=coverage_factor)
+                        coverage_factor=coverage_factor, secondary=secondary)
 
 
 def perpendicularity(points: Any, datum: Any, *, feature: str = "plane",
                      tolerance: float | None = None, diameter: bool = False,
                      axis: str = "median_line", sections: Any = None,
-                     uncertainty: float | None = None, coverage_factor: float = 2.0):
+                     uncertainty: float | None = None, coverage_factor: float = 2.0,
+                secondary: Any = None):
     return _orientation("perpendicularity", points, datum, feature=feature,
                         alpha=_HALF, tolerance=tolerance, diameter=diameter, axis=axis,
                         sections=sections, uncertainty=uncertainty,
-                        coverage_factor=coverage_factor)
+                        coverage_factor=coverage_factor, secondary=secondary)
 
 
 def angularity(points: Any, datum: Any, *, angle: float, feature: str = "plane",
                tolerance: float | None = None, diameter: bool = False,
                axis: str = "median_line", sections: Any = None,
-               uncertainty: float | None = None, coverage_factor: float = 2.0):
+               uncertainty: float | None = None, coverage_factor: float = 2.0,
+                secondary: Any = None):
     return _orientation("angularity", points, datum, feature=feature,
                         alpha=angle_value(angle), tolerance=tolerance, diameter=diameter,
                         axis=axis, sections=sections, uncertainty=uncertainty,
-                        coverage_factor=coverage_factor)
+                        coverage_factor=coverage_factor, secondary=secondary)
 
 
 parallelism.__doc__ = """Parallelism of a plane, line or axis to a datum plane or axis.

@@ -30,6 +30,7 @@ from ._design import (
     Design,
     InspectFeature,
 )
+from ._design_gdt import CALLOUTS, check_callouts, read_callout
 from ._design_process import read_lot, read_process
 
 __all__ = ["read_design", "design_from_dict"]
@@ -98,7 +99,7 @@ def design_from_dict(data: dict, *, path: str | Path | None = None) -> Design:
     for i, n in enumerate(names):
         if n in names[:i]:
             raise inspect_tables[i].fail("name", f"repeats the feature name {n!r}.")
-    _check_position_datums(inspect, inspect_tables)
+    check_callouts(inspect, inspect_tables)
     used: dict[str, str] = {}
     single: dict[str, str] = {}
     for f, t in zip(inspect, inspect_tables, strict=True):
@@ -204,25 +205,6 @@ def _limits(t: Table, name: str, nominal: float, *, one_sided: bool
     return nominal - tol, nominal + tol, nominal
 
 
-def _check_position_datums(inspect: list[InspectFeature], tables: list[Table]) -> None:
-    """A position's datums: two inspected lines, on adjacent faces of the block."""
-    kinds = {f.name: f for f in inspect}
-    for f, t in zip(inspect, tables, strict=True):
-        refs = f.geometry.get("position_datums")
-        if not refs:
-            continue
-        key = f"{t.where('position')}.datums"
-        for r in refs:
-            if r not in kinds or kinds[r].kind != "line":
-                lines = [k for k, g in kinds.items() if g.kind == "line"] or ["none"]
-                raise t.error(f"names {r!r}, which is not an inspected line (the lines: "
-                              f"{', '.join(lines)}).", key=key)
-        faces = {kinds[r].face for r in refs}
-        if not (faces & {"front", "back"} and faces & {"left", "right"}):
-            raise t.error(f"must name lines on two adjacent faces (one of front and "
-                          f"back, one of left and right), got {', '.join(refs)}.", key=key)
-
-
 def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
                   units: str) -> InspectFeature:
     name = t.string("name")
@@ -305,21 +287,11 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
             lo, hi, nom = _limits(t, q, 0.0, one_sided=True)
             chars.append(Characteristic(feature=name, quantity=q, criterion=criterion,
                                         nominal=None, lower=lo, upper=hi, form=True, key=key))
-        elif q == "position":
-            # GD&T: the circle's position to the block's top and two side lines
-            # (inspection/_gdt.py); the names are checked once every entry is read.
-            sub = t.table(q)
-            tol = sub.real("tolerance", positive=True)
-            refs = sub.raw("datums")
-            if not (isinstance(refs, list) and len(refs) == 2
-                    and all(isinstance(r, str) for r in refs)):
-                raise sub.fail("datums", "must name the two inspected side-face lines "
-                               f"that are the secondary and tertiary datums, got {refs!r}.")
-            sub.close()
-            geometry["position_datums"] = tuple(r.upper() for r in refs)
-            chars.append(Characteristic(feature=name, quantity=q, criterion="least_squares",
-                                        nominal=None, lower=None, upper=tol, form=False,
-                                        key=key))
+        elif q in CALLOUTS:
+            diameter = next(((c.lower, c.upper) for c in chars if c.quantity == "diameter"),
+                            None)
+            chars.append(read_callout(t, q, name=name, geometry=geometry,
+                                      diameter=diameter))
         elif q == "diameter":
             nominal = 2.0 * geometry["radius"]
             lo, hi, nom = _limits(t, q, nominal, one_sided=False)

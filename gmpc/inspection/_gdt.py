@@ -1,15 +1,21 @@
-"""GD&T callouts in design files: the position of a bore or boss on the datum block.
+"""GD&T callouts in design files, evaluated on the datum block.
 
-A circle's ``position = { tolerance = t, datums = ["LEFT", "FRONT"] }`` locates its
-centre, in the part's x-y plane, in the datum reference frame of the datum block's top
-(the primary plane, the plane the circles and lines are measured in) and two inspected
-side-face lines: the first is the secondary datum (held square to the primary), the
-second the tertiary. The value is :func:`gmpc.position` of the circle's points (the
-least-squares centre, a circular zone, RFS) against its basic centre, the centre the
-design gives it, expressed in the nominal frame of the same faces. The same function
-gives the measured value (from the probed points) and the true one (from the part's
-dense true profile), so the plan's uncertainty study and the lot's decisions treat
-position like any other characteristic.
+The datum reference frame is the datum block's top (the primary plane A, the plane the
+circles and lines are measured in) and inspected side-face lines (secondary B, held
+square to A, then tertiary C). Two kinds of callout refer to it:
+
+- a circle's ``position = { tolerance, datums = [B, C], modifier }`` locates its centre
+  in the part's x-y plane: :func:`gmpc.position` of the circle's points (the
+  least-squares centre, a circular zone; RFS, or MMC/LMC with the bonus from the
+  circle's mating or minimum-material size and its diameter limits) against its basic
+  centre, the design's centre expressed in the nominal frame of the same faces;
+- a line's ``parallelism``, ``perpendicularity`` or ``angularity = { tolerance, datum }``
+  orients its line elements: the width of the two planes perpendicular to A (the
+  section's plane) at the basic angle to the datum line B.
+
+The same function gives the measured value (from the probed points) and the true one
+(from the part's dense true profile), so the plan's uncertainty study and the lot's
+decisions treat the callouts like any other characteristic.
 """
 
 from __future__ import annotations
@@ -18,9 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["position_values", "POSITION"]
-
-POSITION = "position"
+__all__ = ["callout_values"]
 
 
 def _lift(points2d: np.ndarray) -> np.ndarray:
@@ -39,10 +43,10 @@ def _frame(design, datum_names, lines: dict, edge_frames: Callable):
     # here, as the lines and circles are given in the part's x-y plane).
     top = np.column_stack([length * u, width * v, np.zeros(u.size)])
     specs = [datum_feature(top, label="A", outward=[0.0, 0.0, 1.0])]
-    for label, name in zip(("B", "C"), datum_names, strict=True):
+    for label, name in zip(("B", "C"), datum_names, strict=False):
         f = next(f for f in design.inspect if f.name == name)
         normal = edge_frames(length, width)[f.face][1]
-        specs.append(datum_feature(_lift(lines[name]), label=label,
+        specs.append(datum_feature(_lift(np.asarray(lines[name])), label=label,
                                    outward=[normal[0], normal[1], 0.0]))
     return datum_frame(*specs)
 
@@ -55,8 +59,8 @@ def _nominal_line(design, name: str, edge_frames: Callable) -> np.ndarray:
     return origin[None, :] + s[:, None] * u[None, :]
 
 
-def position_values(design, points: dict, *, edge_frames: Callable) -> dict[str, float]:
-    """The position value of every circle with a position callout.
+def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, float]:
+    """The value of every GD&T callout of the design.
 
     Parameters
     ----------
@@ -69,21 +73,38 @@ def position_values(design, points: dict, *, edge_frames: Callable) -> dict[str,
     Returns
     -------
     dict
-        ``"NAME.position"`` to its value.
+        ``"NAME.quantity"`` to its value: for a position with MMC or LMC, the zone the
+        circle needs less the bonus its size earns (conforming when at most the
+        tolerance); for an orientation callout, the zone's width.
     """
-    from ..gdt import position
+    from .. import gdt
 
     out: dict[str, float] = {}
     for f in design.inspect:
-        datums = f.geometry.get("position_datums")
-        if not datums:
-            continue
-        nominal_lines = {n: _nominal_line(design, n, edge_frames) for n in datums}
-        true_frame = _frame(design, datums, nominal_lines, edge_frames)
-        centre = np.append(np.asarray(f.geometry["center"], dtype=float)[:2], 0.0)
-        basic = true_frame.to_frame(centre)[:2]
-        frame = _frame(design, datums, {n: points[n] for n in datums}, edge_frames)
-        res = position(_lift(points[f.name]), frame, nominal=basic, feature=(
-            "hole" if f.geometry.get("inner") else "shaft"))
-        out[f"{f.name}.{POSITION}"] = float(res.value)
+        for q, spec in f.geometry.get("callouts", {}).items():
+            if q == "position":
+                out[f"{f.name}.{q}"] = _position(design, f, spec, points, edge_frames)
+                continue
+            frame = _frame(design, (spec["datum"],), points, edge_frames)
+            options = {"angle": spec["angle"]} if q == "angularity" else {}
+            res = getattr(gdt, q)(_lift(points[f.name]), frame.B, feature="line",
+                                  secondary=frame.A, **options)
+            out[f"{f.name}.{q}"] = float(res.value)
     return out
+
+
+def _position(design, f, spec: dict, points: dict, edge_frames: Callable) -> float:
+    from ..gdt import position
+
+    datums = spec["datums"]
+    nominal_lines = {n: _nominal_line(design, n, edge_frames) for n in datums}
+    true_frame = _frame(design, datums, nominal_lines, edge_frames)
+    centre = np.append(np.asarray(f.geometry["center"], dtype=float)[:2], 0.0)
+    basic = true_frame.to_frame(centre)[:2]
+    frame = _frame(design, datums, points, edge_frames)
+    tol = next(c.upper for c in f.characteristics if c.quantity == "position")
+    res = position(_lift(points[f.name]), frame, nominal=basic, tolerance=tol,
+                   feature="hole" if f.geometry.get("inner") else "shaft",
+                   modifier=spec["modifier"], size_limits=spec["size_limits"])
+    # allowed = tolerance + bonus: the value less the bonus is judged against `tol`.
+    return float(res.value) - (float(res.allowed) - tol)

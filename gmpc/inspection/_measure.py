@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import InvalidInputError
 from ._design import Design
 from ._dmis_program import dmis_sources
-from ._gdt import position_values
+from ._gdt import callout_values
 from ._process import edge_frames, evaluate_feature, operator_entries
 from ._program import buffer_names
 
@@ -71,7 +71,7 @@ class MeasurementSession:
             measured[f.name] = pts
             for q, v in evaluate_feature(f, pts).items():
                 values[f"{f.name}.{q}"] = v
-        values.update(position_values(self.design, measured, edge_frames=edge_frames))
+        values.update(callout_values(self.design, measured, edge_frames=edge_frames))
         return Measurement(values=values, result=res, time=setup.machine.time)
 
     def plan_time(self, points: np.ndarray, approaches: np.ndarray) -> float:

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import DegenerateGeometryError
 from ..geometry import evaluate_rectangle, fit_circle, fit_line, fit_plane
 from ._design import Design, InspectFeature
-from ._gdt import position_values
+from ._gdt import callout_values
 
 __all__ = ["PartDraw", "draw_part", "evaluate_feature", "edge_frames", "operator_entries"]
 
@@ -135,7 +135,7 @@ def draw_part(design: Design, rng: np.random.Generator, *, defect: bool | None =
             _place_defect(design, which, surfaces, rng)
     data = _write_part(design, surfaces)
     true = {f.name: true_points(design, f, surfaces) for f in design.inspect}
-    values = position_values(design, true, edge_frames=edge_frames)
+    values = callout_values(design, true, edge_frames=edge_frames)
     for f in design.inspect:
         for q, v in evaluate_feature(f, true[f.name]).items():
             values[f"{f.name}.{q}"] = v

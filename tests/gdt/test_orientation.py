@@ -240,3 +240,86 @@ def test_dense_faces_are_solved_exactly(rng):
     mz = gmpc.fit_line(proj, method="minimum_zone")
     assert res.certified
     assert res.value == pytest.approx(mz.form_error, rel=1e-11)
+
+
+def _frame_ab(rot=None, shift=None):
+    """A (the bottom, z = 0) and B (the front, y = 0, held square to A)."""
+    rot = np.eye(3) if rot is None else rot
+    shift = np.zeros(3) if shift is None else shift
+    u, v = grid()
+    bottom = np.column_stack([100 * u, 60 * v, 0 * u])
+    front = np.column_stack([100 * u, 0 * u, 20 * v])
+    return gmpc.datum_frame(
+        gmpc.datum_feature(move(bottom, rot, shift), label="A", outward=rot @ [0, 0, -1]),
+        gmpc.datum_feature(move(front, rot, shift), label="B", outward=rot @ [0, -1, 0]))
+
+
+def _inclined_face(alpha, psi):
+    """A flat face at alpha to A (rising along x), turned by psi about A's normal."""
+    u, v = grid()
+    t1 = np.array([math.cos(alpha), 0.0, math.sin(alpha)])
+    pts = np.outer(40 * u, t1) + np.outer(30 * v, [0, 1, 0])
+    c, s = math.cos(psi), math.sin(psi)
+    return pts @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T + [10, 5, 3]
+
+
+def test_secondary_datum_fixes_the_turn_about_the_primary():
+    # A flat face at 30 degrees to A turned by psi about A's normal. Without a
+    # secondary the zone turns with it (width 0). With B (the front) the zone's normal
+    # is fixed at n0 = (-sin a, 0, cos a); the face's extents, 36 along its slope
+    # direction and 27 along y, then span 36 sin a cos a (1 - cos psi) + 27 sin a sin psi
+    # along n0.
+    alpha, psi = math.radians(30), 0.002
+    frame = _frame_ab()
+    face = _inclined_face(alpha, psi)
+    free = gmpc.angularity(face, frame.A, angle=alpha)
+    assert free.value == pytest.approx(0.0, abs=1e-9)
+    fixed = gmpc.angularity(face, frame.A, angle=alpha, secondary=frame.B, tolerance=0.1)
+    sa, ca = math.sin(alpha), math.cos(alpha)
+    expected = 36 * sa * ca * (1 - math.cos(psi)) + 27 * sa * math.sin(psi)
+    assert fixed.value == pytest.approx(expected, abs=1e-9)
+    assert fixed.certified and fixed.datums == ("A", "B")
+    assert fixed.verdict == "conformance_proven"
+
+
+def test_line_elements_perpendicular_in_a_section():
+    # A line in A's plane out of square with B by theta over 90 mm: perpendicular to B
+    # with A fixing the turn, it spans 90 sin(theta) along B's line; perpendicular to B
+    # alone, the zone may turn to contain it (the section's plane).
+    theta = 4e-4
+    s = np.linspace(5, 95, 10)
+    line = np.column_stack([10 + 0 * s, 0 * s, 0 * s]) + np.outer(
+        s, [math.sin(theta), math.cos(theta), 0.0])
+    frame = _frame_ab()
+    res = gmpc.perpendicularity(line, frame.B, feature="line", secondary=frame.A)
+    assert res.value == pytest.approx(90 * math.sin(theta), abs=1e-12)
+    assert gmpc.perpendicularity(line, frame.B, feature="line").value < 1e-12
+
+
+def test_secondary_is_invariant_under_rigid_motion(rng):
+    alpha, psi = 0.6, 0.003
+    face = _inclined_face(alpha, psi) + np.outer(rng.normal(scale=0.005, size=25),
+                                                  [-math.sin(alpha), 0, math.cos(alpha)])
+    frame = _frame_ab()
+    ref = gmpc.angularity(face, frame.A, angle=alpha, secondary=frame.B).value
+    for _ in range(5):
+        rot, shift = rotation(rng), rng.uniform(-900, 900, 3)
+        f = _frame_ab(rot, shift)
+        got = gmpc.angularity(move(face, rot, shift), f.A, angle=alpha, secondary=f.B)
+        assert got.value == pytest.approx(ref, abs=1e-9)
+
+
+def test_secondary_errors():
+    frame = _frame_ab()
+    face = _inclined_face(0.5, 0.0)
+    with pytest.raises(gmpc.InvalidInputError, match=re.escape(
+            "secondary applies to a zone of two parallel planes (diameter=False)")):
+        gmpc.perpendicularity(face, frame.A, feature="line", diameter=True,
+                              secondary=frame.B)
+    u, v = grid()
+    leaning = gmpc.datum(np.column_stack([100 * u, 60 * v, 30 * v]), label="C",
+                         outward=[0, -0.5, 1])
+    with pytest.raises(gmpc.InvalidInputError, match=re.escape(
+            "secondary datum C must be perpendicular to the datum (two datums of one "
+            "reference frame are).")):
+        gmpc.angularity(face, frame.A, angle=0.5, secondary=leaning)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from gmpc.errors import ConfigError
-from gmpc.inspection import design_from_dict, plan_inspection
+from gmpc.inspection import design_from_dict, inspect_lot, plan_inspection
 from gmpc.inspection._process import draw_part
 
 from ._designs import ROOT
@@ -20,15 +20,15 @@ POSITION = ROOT / "datasets" / "designs" / "cast_bore_position.toml"
 
 
 @functools.cache
-def _data() -> dict:
-    return tomllib.loads(POSITION.read_text())
+def _data(path) -> dict:
+    return tomllib.loads(path.read_text())
 
 
-def _design(edit=None):
-    d = copy.deepcopy(_data())
+def _design(edit=None, path=POSITION):
+    d = copy.deepcopy(_data(path))
     if edit is not None:
         edit(d)
-    return design_from_dict(d, path=POSITION)
+    return design_from_dict(d, path=path)
 
 
 def test_true_position_follows_the_datum_faces():
@@ -70,3 +70,163 @@ def test_bad_position_datums(datums, message):
         d["inspect"][0]["position"]["datums"] = datums
     with pytest.raises(ConfigError, match=re.escape(message)):
         _design(edit)
+
+
+# The callouts design: the bore's position at MMC, LEFT perpendicular to FRONT and BACK
+# parallel to it (datasets/designs/cast_bore_callouts.toml).
+CALLOUTS = ROOT / "datasets" / "designs" / "cast_bore_callouts.toml"
+
+
+def _callouts(edit=None):
+    return _design(edit, CALLOUTS)
+
+
+def _sides(**squareness):
+    """Fixed side faces: each named face out of square by the given degrees."""
+    def edit(d):
+        for face in ("left", "front", "back"):
+            d["process"]["surfaces"][f"plate.{face}"] = {
+                "squareness": squareness.get(face, 0.0)}
+    return edit
+
+
+def _truth(design):
+    return draw_part(design, np.random.default_rng(0), defect=False, mean=True).truth
+
+
+def test_orientation_of_line_elements_on_constructed_sides():
+    # The plate is 6 in square; a side line out of square by theta spans
+    # 6 tan(theta) across its own nominal direction (the true profile runs the full
+    # face). A datum line turned by phi turns the zone: a square side then spans
+    # 6 sin(phi) along the datum's direction.
+    t = _truth(_callouts(_sides(left=0.02, back=0.03)))
+    assert t["LEFT.perpendicularity"] == pytest.approx(6 * np.tan(np.radians(0.02)),
+                                                       abs=1e-9)
+    assert t["BACK.parallelism"] == pytest.approx(6 * np.tan(np.radians(0.03)), abs=1e-9)
+    # FRONT, the datum of both, turned by 0.01 degree; BACK turned with it.
+    t = _truth(_callouts(_sides(front=0.01, back=0.01)))
+    assert t["LEFT.perpendicularity"] == pytest.approx(6 * np.sin(np.radians(0.01)),
+                                                       abs=1e-9)
+    assert t["BACK.parallelism"] == pytest.approx(0.0, abs=1e-9)
+    t = _truth(_callouts(_sides()))
+    assert t["LEFT.perpendicularity"] == pytest.approx(0.0, abs=1e-9)
+
+
+def _round_bore(delta, modifier):
+    """A round bore (no lobes) of radius 1.5195 + delta; B and C moved as above."""
+    def edit(d):
+        _sides()(d)
+        d["process"]["surfaces"]["plate.left"]["offset"] = 0.002
+        d["process"]["surfaces"]["plate.front"]["offset"] = 0.0015
+        d["process"]["surfaces"]["bore"] = {"radius": delta}
+        d["inspect"][0]["position"]["modifier"] = modifier
+    return edit
+
+
+@pytest.mark.parametrize("delta, modifier, bonus", [
+    (0.0, "RFS", 0.0),
+    # MMC of a hole: its mating (inscribed) size 3.039 - 0.008 = 3.031 departs 0.002
+    # from the MMC size 3.029 (the lower limit).
+    (-0.004, "MMC", 0.002),
+    # LMC: the upper limit 3.049 less its circumscribed size 3.031.
+    (-0.004, "LMC", 0.018),
+    # A bore bigger than its upper limit still earns its departure at MMC.
+    (0.0075, "MMC", 0.025),
+])
+def test_position_bonus_from_the_circle_size(delta, modifier, bonus):
+    # The bore sits 0.002 and 0.0015 off its true position (a zone of 0.005); the
+    # value judged against the tolerance is the zone less the bonus.
+    t = _truth(_callouts(_round_bore(delta, modifier)))
+    assert t["BORE.position"] == pytest.approx(0.005 - bonus, abs=1e-9)
+
+
+@functools.cache
+def _callouts_plan():
+    return plan_inspection(_callouts(), runs=20)
+
+
+def test_plan_gives_the_callouts_uncertainty_and_limits():
+    plan = _callouts_plan()
+    for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position"):
+        c = plan.characteristic(name)
+        assert c.upper == pytest.approx(0.008 if name == "BORE.position" else 0.004)
+        assert 0 < c.expanded_uncertainty < 0.002
+        assert c.acceptance_high == pytest.approx(c.upper - c.expanded_uncertainty)
+
+
+def test_lot_decides_the_callouts():
+    plan = _callouts_plan()
+    lot = inspect_lot(plan, lot_size=6, seed=11)
+    inspected = [p for p in lot.parts if p.inspected]
+    assert inspected
+    for p in inspected:
+        for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position"):
+            c = plan.characteristic(name)
+            # The measured value is within a few U of the truth (8 points per side).
+            assert abs(p.values[name] - p.truth[name]) < 3 * c.expanded_uncertainty
+            if p.values[name] > c.acceptance_high:
+                assert not p.accepted
+    # A left side 0.05 degree out of square to a square front on every part:
+    # 6 tan(0.05 deg) = 0.0052 exceeds 0.004 by far more than U, so every inspected
+    # part is rejected for it.
+    def edit(d):
+        d["process"]["surfaces"]["plate.left"]["squareness"] = 0.05
+        d["process"]["surfaces"]["plate.front"]["squareness"] = 0.0
+    bad = plan_inspection(_callouts(edit), runs=20)
+    lot = inspect_lot(bad, lot_size=5, seed=2)
+    inspected = [p for p in lot.parts if p.inspected]
+    assert inspected
+    for p in inspected:
+        assert p.truth["LEFT.perpendicularity"] == pytest.approx(
+            6 * np.tan(np.radians(0.05)), abs=1e-9)
+        assert not p.accepted and "LEFT.perpendicularity" in p.failed
+    assert lot.decision == "reject"
+
+
+def _set(index, key, value):
+    def edit(d):
+        if value is None:
+            del d["inspect"][index][key]
+        else:
+            d["inspect"][index][key] = value
+    return edit
+
+
+def _both(*edits):
+    def edit(d):
+        for e in edits:
+            e(d)
+    return edit
+
+
+@pytest.mark.parametrize("edit, message", [
+    (_set(1, "perpendicularity", {"tolerance": 0.004, "datum": "BORE"}),
+     "inspect[1].perpendicularity.datum: names 'BORE', which is not an inspected line "
+     "(the lines: LEFT, FRONT, BACK)."),
+    (_set(1, "perpendicularity", {"tolerance": 0.004, "datum": "left"}),
+     "inspect[1].perpendicularity.datum: names the toleranced line 'LEFT' itself"),
+    (_set(1, "parallelism", {"tolerance": 0.004, "datum": "FRONT"}),
+     "inspect[1].parallelism.datum: names 'FRONT' on the front face, which is "
+     "perpendicular to the left face: the callout is perpendicularity."),
+    (_both(_set(3, "parallelism", None),
+           _set(3, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"})),
+     "inspect[3].perpendicularity.datum: names 'FRONT' on the front face, which is "
+     "parallel to the back face: the callout is parallelism."),
+    (_set(1, "angularity", {"tolerance": 0.004, "datum": "FRONT", "angle": 30}),
+     "inspect[1].angularity.angle: must be the design's angle between the left and "
+     "front faces (90 degrees), got 30."),
+    (_set(1, "perpendicularity", {"tolerance": 0.004, "datums": ["FRONT"]}),
+     "inspect[1].perpendicularity.datum: is required but missing."),
+    (_set(1, "perpendicularity", {"datum": "FRONT"}),
+     "inspect[1].perpendicularity.tolerance: is required but missing."),
+    (_set(0, "diameter", None),
+     "inspect[0].position.modifier: MMC takes its bonus from the circle's size: give "
+     "the circle a diameter tolerance with both limits."),
+    (_set(0, "diameter", {"upper": 0.01}), "inspect[0].position.modifier: MMC"),
+    (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
+                          "modifier": "MAX"}),
+     "inspect[0].position.modifier: must be one of 'rfs', 'mmc', 'lmc', got 'MAX'."),
+])
+def test_bad_callout_keys(edit, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        _callouts(edit)

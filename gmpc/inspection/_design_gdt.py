@@ -1,0 +1,104 @@
+"""GD&T callouts of a design's ``[[inspect]]`` entries: reading and checking them.
+
+A circle may carry ``position``; a side-face line ``parallelism``,
+``perpendicularity`` and ``angularity``, each to another inspected line (see
+``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
+the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
+:mod:`._gdt` evaluates; the datum names are checked once every entry is read.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .._config import Table
+from ._design import Characteristic, InspectFeature
+
+__all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
+
+ORIENTATION = ("parallelism", "perpendicularity", "angularity")
+CALLOUTS = ("position",) + ORIENTATION
+# The basic angle (degrees) between two side faces: opposite faces are parallel.
+_OPPOSITE = {frozenset(("front", "back")), frozenset(("left", "right"))}
+
+
+def read_callout(t: Table, q: str, *, name: str, geometry: dict,
+                 diameter: tuple[float | None, float | None] | None) -> Characteristic:
+    """Read callout `q` of the entry `t` of feature `name`; record its spec in `geometry`.
+
+    `diameter` is the circle's (lower, upper) diameter limits, when it has them.
+    """
+    sub = t.table(q)
+    tol = sub.real("tolerance", positive=True)
+    if q == "position":
+        refs = sub.raw("datums")
+        if not (isinstance(refs, list) and len(refs) == 2
+                and all(isinstance(r, str) for r in refs)):
+            raise sub.fail("datums", "must name the two inspected side-face lines "
+                           f"that are the secondary and tertiary datums, got {refs!r}.")
+        modifier = sub.choice("modifier", ("rfs", "mmc", "lmc"), default="rfs").upper()
+        if modifier != "RFS" and (diameter is None or None in diameter):
+            raise sub.fail("modifier", f"{modifier} takes its bonus from the circle's size: "
+                           "give the circle a diameter tolerance with both limits.")
+        spec = {"datums": tuple(r.upper() for r in refs),
+                "modifier": None if modifier == "RFS" else modifier,
+                "size_limits": diameter if modifier != "RFS" else None}
+        criterion = "least_squares"
+    else:
+        ref = sub.string("datum")
+        angle = None
+        if q == "angularity":
+            angle = sub.real("angle", nonnegative=True)
+        spec = {"datum": ref.upper(), "angle": angle}
+        criterion = "minimum_zone"
+    sub.close()
+    geometry.setdefault("callouts", {})[q] = spec
+    return Characteristic(feature=name, quantity=q, criterion=criterion, nominal=None,
+                          lower=None, upper=tol, form=False, key=t.where(q))
+
+
+def _lines(features: dict) -> str:
+    return ", ".join(k for k, g in features.items() if g.kind == "line") or "none"
+
+
+def _check_line(t: Table, key: str, ref: str, features: dict) -> InspectFeature:
+    if ref not in features or features[ref].kind != "line":
+        raise t.error(f"names {ref!r}, which is not an inspected line (the lines: "
+                      f"{_lines(features)}).", key=key)
+    return features[ref]
+
+
+def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
+    """The datums of every callout: inspected lines, on faces the callout can refer to."""
+    features = {f.name: f for f in inspect}
+    for f, t in zip(inspect, tables, strict=True):
+        for q, spec in f.geometry.get("callouts", {}).items():
+            if q == "position":
+                key = f"{t.where(q)}.datums"
+                faces = {_check_line(t, key, r, features).face for r in spec["datums"]}
+                if not (faces & {"front", "back"} and faces & {"left", "right"}):
+                    raise t.error(
+                        f"must name lines on two adjacent faces (one of front and back, "
+                        f"one of left and right), got {', '.join(spec['datums'])}.", key=key)
+                continue
+            key = f"{t.where(q)}.datum"
+            ref = spec["datum"]
+            if ref == f.name:
+                raise t.error(f"names the toleranced line {ref!r} itself; the datum is "
+                              "another inspected line.", key=key)
+            datum = _check_line(t, key, ref, features)
+            parallel = frozenset((f.face, datum.face)) in _OPPOSITE
+            basic = 0.0 if parallel else 90.0
+            if q == "angularity":
+                if abs(spec["angle"] - basic) > 1e-9:
+                    raise t.error(
+                        f"must be the design's angle between the {f.face} and "
+                        f"{datum.face} faces ({basic:g} degrees), got {spec['angle']:g}.",
+                        key=f"{t.where(q)}.angle")
+                spec["angle"] = math.radians(spec["angle"])
+            elif parallel != (q == "parallelism"):
+                other = "parallelism" if parallel else "perpendicularity"
+                raise t.error(
+                    f"names {ref!r} on the {datum.face} face, which is "
+                    f"{'parallel' if parallel else 'perpendicular'} to the {f.face} face: "
+                    f"the callout is {other}.", key=key)
