@@ -21,7 +21,7 @@ from ._frame import datum_frame
 from ._location import coaxiality, concentricity, symmetry
 from ._nominal import NominalCylinder, NominalPlane, NominalSphere
 from ._orientation import angularity, parallelism, perpendicularity
-from ._position import position
+from ._position import position, position_pattern
 from ._profile import profile_line, profile_surface
 from ._results import DatumFrame, ToleranceResult
 
@@ -189,10 +189,40 @@ def _nominal(t: Table, base: Path):
     return out
 
 
+def _pattern(t: Table, features: dict, frame: DatumFrame,
+             common: dict) -> list[tuple[str, ToleranceResult]]:
+    """A position callout on a pattern: ``features = [...]``, ``nominals = [...]``."""
+    names = t.raw("features")
+    if not (isinstance(names, list) and len(names) >= 2
+            and all(isinstance(n, str) and n in features for n in names)):
+        raise t.fail("features", f"must name two or more features of [features] (defined: "
+                                 f"{', '.join(features)}), got {names!r}.")
+    if len(set(names)) != len(names):
+        raise t.fail("features", f"names a feature twice: {names!r}.")
+    kinds = {features[n][0] for n in names}
+    if len(kinds) != 1 or not kinds <= {"hole", "shaft"}:
+        raise t.fail("features", "a pattern's features must be all holes or all shafts, "
+                                 f"got {', '.join(sorted(kinds))}.")
+    noms = t.raw("nominals")
+    if not isinstance(noms, list) or len(noms) != len(names):
+        raise t.fail("nominals", f"must give one true position per feature ({len(names)}), "
+                                 f"got {noms!r}.")
+    noms = [t.vector_value(n, f"{t.where('nominals')}[{i}]", (2, 3))
+            for i, n in enumerate(noms)]
+    if isinstance(common["tolerance"], tuple):
+        raise t.fail("tolerance", "must be one diameter for a pattern.")
+    res = position_pattern(
+        [features[n][1] for n in names], frame, nominals=noms, feature=kinds.pop(),
+        modifier=t.choice("modifier", ("mmc", "lmc")).upper() if t.has("modifier") else None,
+        size_limits=t.vector("size", 2, default=None),
+        axis=t.choice("axis", ("median_line", "least_squares", "mating"),
+                      default="median_line"), **common)
+    return list(zip(names, res.results, strict=True))
+
+
 def _evaluate(t: Table, kind: str, features: dict, datums: dict, cache: dict,
-              base: Path) -> ToleranceResult:
-    feat = t.choice("feature", tuple(features))
-    fkind, pts = features[feat]
+              base: Path) -> list[tuple[str, ToleranceResult]]:
+    """The callout's rows: (toleranced feature, result), several for a pattern."""
     refs = t.raw("datums", [])
     if not isinstance(refs, list) or not all(isinstance(r, str) for r in refs):
         raise t.fail("datums", f"must be an array of datum letters such as [\"A\", "
@@ -204,19 +234,31 @@ def _evaluate(t: Table, kind: str, features: dict, datums: dict, cache: dict,
         common["tolerance"] = tuple(t.real_list("tolerance"))
     else:
         common["tolerance"] = t.real("tolerance", positive=True)
-    needs = {"position": (1, 3), "profile_surface": (0, 3), "profile_line": (0, 3)}.get(
-        kind, (1, 1))
+    needs = {"position": (1, 3), "profile_surface": (0, 3), "profile_line": (0, 3),
+             **dict.fromkeys(_ORIENTATION, (1, 2))}.get(kind, (1, 1))
     if not needs[0] <= len(refs) <= needs[1]:
         want = ("one datum" if needs == (1, 1) else
                 f"{needs[0]} to {needs[1]} datums")
         raise t.fail("datums", f"{kind} takes {want} here, got {len(refs)}.")
     frame = _frame_for(refs, datums, cache, t, "datums") if refs else None
+    if kind == "position" and t.has("features"):
+        return _pattern(t, features, frame, common)
+    feat = t.choice("feature", tuple(features))
+    return [(feat, _evaluate_one(t, kind, feat, features, frame, common, base))]
+
+
+def _evaluate_one(t: Table, kind: str, feat: str, features: dict, frame: Any,
+                  common: dict, base: Path) -> ToleranceResult:
+    fkind, pts = features[feat]
     if kind in _ORIENTATION:
         extra = {"feature": fkind, "diameter": t.boolean("diameter", default=False),
                  "axis": t.choice("axis", ("median_line", "least_squares"),
                                   default="median_line")}
         if kind == "angularity":
             extra["angle"] = t.angle("angle")
+        if len(frame.labels) == 2:
+            # A|B: the second datum fixes the zone's turn about the first.
+            extra["secondary"] = frame[frame.labels[1]]
         return _ORIENTATION[kind](pts, frame[frame.labels[0]], **extra, **common)
     if kind == "position":
         return position(
@@ -299,16 +341,21 @@ def evaluate_callouts(path: str | Path) -> CalloutReport:
             raise t.fail("name", f"{name!r} names another callout too.")
         kind = t.choice("type", CHARACTERISTICS)
         try:
-            res = _evaluate(t, kind, features, datums, cache, base)
+            rows = _evaluate(t, kind, features, datums, cache, base)
         except ConfigError:
             raise
         except GmpcError as exc:
             raise t.error(f"{exc}", key=t.key) from None
         t.close()
-        names.append(name)
-        results.append(res)
-        used[name] = features[t.raw("feature")][1]
-        which[name] = t.raw("feature")
+        for feat, res in rows:
+            # A pattern gives a row per feature, NAME/FEATURE.
+            row = name if len(rows) == 1 else f"{name}/{feat}"
+            if row in names:
+                raise t.fail("name", f"{row!r} names another callout too.")
+            names.append(row)
+            results.append(res)
+            used[row] = features[feat][1]
+            which[row] = feat
     top.close()
     return CalloutReport(source=str(p), units=units, description=description,
                          names=tuple(names), results=tuple(results), frames=dict(cache),
