@@ -275,11 +275,15 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
     size_criterion = t.choice("size_criterion", size_choices, default="least_squares") \
         if kind == "circle" else "least_squares"
     chars = []
+    own = TOLERANCES[kind]
+    listed = own[0] if len(own) == 1 else f"{', '.join(own[:-1])} or {own[-1]}"
+    for other, keys in TOLERANCES.items():
+        for k in keys:
+            if k not in own and t.has(k):
+                raise t.fail(k, f"applies to a {other}, not to a {kind} (a {kind} takes "
+                                f"{listed}).")
     given = [k for k in TOLERANCES[kind] if t.has(k)]
     if not given:
-        names = TOLERANCES[kind]
-        listed = names[0] if len(names) == 1 else \
-            f"{', '.join(names[:-1])} or {names[-1]}"
         raise t.error(f"a {kind} needs a tolerance: give {listed}.", key=t.key)
     for q in given:
         key = t.where(q)

@@ -223,6 +223,12 @@ def _both(*edits):
      "inspect[0].position.modifier: MMC takes its bonus from the circle's size: give "
      "the circle a diameter tolerance with both limits."),
     (_set(0, "diameter", {"upper": 0.01}), "inspect[0].position.modifier: MMC"),
+    (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
+     "inspect[0].perpendicularity: applies to a line, not to a circle (a circle takes "
+     "roundness, diameter or position)."),
+    (_set(1, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
+     "inspect[1].position: applies to a circle, not to a line (a line takes "
+     "straightness, parallelism, perpendicularity or angularity)."),
     (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
                           "modifier": "MAX"}),
      "inspect[0].position.modifier: must be one of 'rfs', 'mmc', 'lmc', got 'MAX'."),
