@@ -82,6 +82,8 @@ class SurfaceProcess:
     squareness: Dist  # radians, block side faces
     lobes: tuple[Lobe, ...]
     roughness: float
+    # The centre moved along the part's x and y (round features: a location error).
+    shift: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))
 
 
 @dataclass(frozen=True)

@@ -114,9 +114,11 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                               f"{', '.join(repr(u) for u in used)}.")
             sub = st.table(key)
             round_ = "." not in key
+            shift = (Dist(0.0), Dist(0.0))
             if round_:
                 size = _dist(sub, "radius")
                 squareness = Dist(0.0)
+                shift = (_dist(sub, "x"), _dist(sub, "y"))
             else:
                 size = _dist(sub, "offset")
                 squareness = _dist(sub, "squareness")
@@ -139,7 +141,7 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             rough = sub.real("roughness", default=0.0, nonnegative=True)
             sub.close()
             surfaces[key] = SurfaceProcess(key=key, size=size, squareness=squareness,
-                                           lobes=tuple(lobes), roughness=rough)
+                                           lobes=tuple(lobes), roughness=rough, shift=shift)
         st.close()
     t.close()
     return beta, specs, surfaces

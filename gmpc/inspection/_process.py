@@ -59,6 +59,7 @@ class SurfaceDraw:
     roughness: float = 0.0
     defect: tuple | None = None  # circle: (centre rad, half rad); face: (u, v, radius)
     depth: float = 0.0
+    shift: tuple[float, float] = (0.0, 0.0)  # a round feature's centre moved (x, y)
 
 
 @dataclass
@@ -120,6 +121,7 @@ def draw_part(design: Design, rng: np.random.Generator, *, defect: bool | None =
             if proc is not None:
                 sd.size = proc.size.value if mean else proc.size.draw(rng)
                 sd.squareness = proc.squareness.value if mean else proc.squareness.draw(rng)
+                sd.shift = tuple(d.value if mean else d.draw(rng) for d in proc.shift)
                 for lb in proc.lobes:
                     amp = lb.amplitude.value if mean else lb.amplitude.draw(rng)
                     ph = float(rng.uniform(0.0, 2 * math.pi)) if lb.phase is None else lb.phase
@@ -206,6 +208,11 @@ def _write_part(design: Design, surfaces: dict) -> dict:
             entry["roughness"] = sd.roughness
         if not face:  # a bore or a boss
             feat["radius"] = float(feat["radius"]) + sd.size
+            if any(sd.shift):
+                centre = [float(c) for c in feat["center"]]
+                centre[0] += sd.shift[0]
+                centre[1] += sd.shift[1]
+                feat["center"] = centre
             if sd.defect is not None:
                 entry["defects"] = [{"angle": math.degrees(2 * sd.defect[1]),
                                      "depth": sd.depth, "profile": "flat",
@@ -277,7 +284,8 @@ def true_points(design: Design, f: InspectFeature, surfaces: dict):
             c, h = sd.defect
             gap = np.remainder(th - c + math.pi, 2 * math.pi) - math.pi
             r += (1.0 if g["inner"] else -1.0) * sd.depth * (np.abs(gap) < h)
-        return g["center"][None, :] + r[:, None] * np.column_stack([np.cos(th), np.sin(th)])
+        centre = g["center"] + np.asarray(sd.shift)
+        return centre[None, :] + r[:, None] * np.column_stack([np.cos(th), np.sin(th)])
     if f.kind == "line":
         return _true_edge(f, f.face, surfaces[f.surface])
     if f.kind == "rectangle":

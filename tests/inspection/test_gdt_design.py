@@ -236,3 +236,26 @@ def _both(*edits):
 def test_bad_callout_keys(edit, message):
     with pytest.raises(ConfigError, match=re.escape(message)):
         _callouts(edit)
+
+
+def test_a_bore_off_its_design_centre():
+    # The process moves the bore 0.003 along x and -0.004 along y on square, unmoved
+    # sides: its position needs a zone of 2 * 0.005 = 0.010; the sides' orientation is
+    # untouched and its diameter too.
+    def edit(d):
+        _sides()(d)
+        d["process"]["surfaces"]["bore"] = {"x": 0.003, "y": -0.004}
+    # At MMC the bore, at its nominal size 3.039, earns 3.039 - 3.029 = 0.010 of bonus.
+    assert _truth(_callouts(edit))["BORE.position"] == pytest.approx(0.010 - 0.010,
+                                                                     abs=1e-9)
+
+    def rfs(d):
+        edit(d)
+        del d["inspect"][0]["position"]["modifier"]
+    part = draw_part(_callouts(rfs), np.random.default_rng(0), defect=False, mean=True)
+    assert part.truth["BORE.position"] == pytest.approx(0.010, abs=1e-9)
+    assert part.truth["BORE.diameter"] == pytest.approx(2 * 1.5195, abs=1e-9)
+    assert not part.conforming and part.nonconforming == ("BORE.position",)
+    # The run file the simulated CMM measures has the bore where the truth puts it.
+    bore = next(f for f in part.data["features"] if f["name"] == "bore")
+    assert bore["center"] == pytest.approx([3.003, 2.996], abs=1e-12)
