@@ -148,8 +148,8 @@ def main() -> None:
     rng = np.random.default_rng(20261214)
     sizes = [1_000, 100_000, 1_000_000]
     lines = [f"Measured on {machine_line()}, BLAS and engeom pinned to one thread, load "
-             f"average {os.getloadavg()[0]:.1f} at the start. Errors are the largest of the centre and "
-             "radius (circle) or normal and offset (plane) errors against the known "
+             f"average {os.getloadavg()[0]:.1f} at the start. Errors are the largest of "
+             "the centre and radius (circle) or normal and offset (plane) errors against the known "
              "answer, in mm; times are medians."]
 
     # --- circles -----------------------------------------------------------------
