@@ -48,16 +48,16 @@ def _direction(p):
 
 @jit
 def _empty_buckets(nb):
-    plo = np.empty(nb)
-    phi = np.empty(nb)
+    # Least and greatest side by side: one cache line per bucket on random access.
+    bk = np.empty((nb, 2))
     for b in range(nb):
-        plo[b] = np.inf
-        phi[b] = -np.inf
-    return plo, phi
+        bk[b, 0] = np.inf
+        bk[b, 1] = -np.inf
+    return bk
 
 
 @jit
-def _scan_buckets(plo, phi):
+def _scan_buckets(bk):
     """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
 
     Gaps between buckets are ranked by `_gap_key` on directions rebuilt from the
@@ -68,26 +68,26 @@ def _scan_buckets(plo, phi):
     last = -1
     best = -1.0
     pa = pb = 0.0
-    for b in range(plo.size):
-        if plo[b] == np.inf:
+    for b in range(bk.shape[0]):
+        if bk[b, 0] == np.inf:
             continue
         if first < 0:
             first = b
         else:
-            ax, ay = _direction(phi[last])
-            bx, by = _direction(plo[b])
+            ax, ay = _direction(bk[last, 1])
+            bx, by = _direction(bk[b, 0])
             key = _gap_key(ax, ay, bx, by)
             if key > best:
-                best, pa, pb = key, phi[last], plo[b]
+                best, pa, pb = key, bk[last, 1], bk[b, 0]
         last = b
     # The wrap-around gap, from the greatest pseudo-angle to the least.
     key = 4.0
-    if phi[last] != plo[first]:
-        ax, ay = _direction(phi[last])
-        bx, by = _direction(plo[first])
+    if bk[last, 1] != bk[first, 0]:
+        ax, ay = _direction(bk[last, 1])
+        bx, by = _direction(bk[first, 0])
         key = _gap_key(ax, ay, bx, by)
     if key > best:
-        best, pa, pb = key, phi[last], plo[first]
+        best, pa, pb = key, bk[last, 1], bk[first, 0]
     return pa, pb, best
 
 
@@ -98,14 +98,14 @@ def _bucket_gap(x, y, cx, cy, nb):
     Buckets keep only their least and greatest pseudo-angle, updated by min and max:
     data-dependent branches here would cost more than the arithmetic.
     """
-    plo, phi = _empty_buckets(nb)
+    bk = _empty_buckets(nb)
     per = nb / 4.0
     for i in range(x.shape[0]):
         p = _pseudo_angle(x[i] - cx, y[i] - cy)
         b = min(int(p * per), nb - 1)
-        plo[b] = min(plo[b], p)
-        phi[b] = max(phi[b], p)
-    return _scan_buckets(plo, phi)
+        bk[b, 0] = min(bk[b, 0], p)
+        bk[b, 1] = max(bk[b, 1], p)
+    return _scan_buckets(bk)
 
 
 @jit
@@ -157,7 +157,7 @@ def profile_pass(pts, cx, cy, rr):
     """
     n = pts.shape[0]
     nb = max(8, n // 4)
-    plo, phi = _empty_buckets(nb)
+    bk = _empty_buckets(nb)
     per = nb / 4.0
     lo, hi = math.inf, -math.inf
     for i in range(n):
@@ -168,15 +168,15 @@ def profile_pass(pts, cx, cy, rr):
         hi = max(hi, d)
         p = _pseudo_angle(dx, dy)
         b = min(int(p * per), nb - 1)
-        plo[b] = min(plo[b], p)
-        phi[b] = max(phi[b], p)
+        bk[b, 0] = min(bk[b, 0], p)
+        bk[b, 1] = max(bk[b, 1], p)
     ss = 0.0
     for i in range(n):
         rr[i] -= hi
         ss += rr[i] * rr[i]
     gap = 2.0 * math.pi
     if n >= 2:
-        pa, pb, key = _scan_buckets(plo, phi)
+        pa, pb, key = _scan_buckets(bk)
         if key < 4.0:
             gap = _angle_between(pa, pb)
             if gap < 8.0 / nb:
