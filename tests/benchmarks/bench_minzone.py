@@ -190,6 +190,7 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
 
 
 def main() -> None:
+    load = os.getloadavg()[0]
     rng = np.random.default_rng(20261214)
     rows = []
     worst = 0.0
@@ -204,7 +205,8 @@ def main() -> None:
 
 Exact minimum-zone roundness, straightness and flatness (`method="minimum_zone"`,
 default `algorithm="exchange"`) against the linear programme and the seeds' algorithms,
-in one run on {machine_line()}, BLAS pinned to one thread. Times are medians of 5 calls
+in one run on {machine_line()}, BLAS pinned to one thread, load average {load:.1f} at
+the start. Times are medians of 5 calls
 (single calls for those over 1 s); the machine is shared with other jobs, so read the
 ratios rather than the absolute times.
 
