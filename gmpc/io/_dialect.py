@@ -103,6 +103,8 @@ def split(line: str, delimiter: str | None) -> list[str]:
 
 def to_float(cell: str, decimal: str) -> float | None:
     """The number in a cell, or None; with ``decimal=","`` a decimal comma is read."""
+    if "_" in cell:  # Python reads "1_000" as 1000; no CMM or spreadsheet writes it
+        return None
     if decimal == "," and "," in cell:
         if not _DECIMAL_COMMA.fullmatch(cell):
             return None

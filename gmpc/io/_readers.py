@@ -275,21 +275,42 @@ def _npy(p: Path, columns: Columns) -> np.ndarray:
     return arr[:, cols] if cols is not None else arr
 
 
+# Below this size the line-by-line reader is quick and spares the C parser's import.
+C_PARSER_BYTES = 1 << 20
+
+
+def _c_parser_options() -> dict:
+    """The options that make pandas read float64 values exactly (round trip)."""
+    import pandas as pd
+
+    major, minor = (int(part) for part in pd.__version__.split(".")[:2])
+    # pandas 3.1 parses every float correctly rounded and deprecates the option
+    return {} if (major, minor) >= (3, 1) else {"float_precision": "round_trip"}
+
+
 def _fast(p: Path, d: Dialect) -> np.ndarray | None:
-    """All data rows by numpy's parser, or None if any row needs a closer look."""
-    if d.decimal == ",":
-        source = io.StringIO(_text(p).replace(",", "."))
-    else:
-        source = p
+    """All data rows by pandas' C parser, or None if any row needs a closer look.
+
+    The sniffed dialect is handed over whole: the delimiter, the decimal mark, the
+    lines to skip (preamble and header) and the number of fields. A ragged row, a cell
+    that is not a number or one that is not finite makes it give up; the line-by-line
+    reader then names the line.
+    """
+    import pandas as pd
+
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            arr = np.loadtxt(source, delimiter=d.delimiter, comments="#",
-                             skiprows=d.data_line - 1, ndmin=2, dtype=np.float64,
-                             quotechar='"', encoding="utf-8-sig")
-    except (ValueError, UnicodeDecodeError):
+            frame = pd.read_csv(
+                p, sep=r"\s+" if d.delimiter is None else d.delimiter, engine="c",
+                header=None, names=list(range(d.width)), index_col=False,
+                skiprows=d.data_line - 1, comment="#", decimal=d.decimal, quotechar='"',
+                dtype=np.float64, encoding="utf-8-sig", skip_blank_lines=True,
+                **_c_parser_options())
+    except (ValueError, OverflowError):  # pandas' ParserError is a ValueError
         return None
-    if arr.shape[1] != d.width or not np.isfinite(arr).all():
+    arr = frame.to_numpy(dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] != d.width or not np.isfinite(arr).all():
         return None
     return arr
 
@@ -353,7 +374,7 @@ def read_points(path: PathLike, *, columns: Columns = None,
         raise InvalidInputError(f"{p}: the file holds no points; no line "
                                 f"{d.describe()} holds a number.")
     cols = _select(columns, d.names, d.width, p)
-    arr = _fast(p, d)
+    arr = _fast(p, d) if p.stat().st_size >= C_PARSER_BYTES else None
     if arr is None:  # read it line by line to name the line at fault
         arr = _slow(p, _text(p), d, cols)
     elif cols is not None:

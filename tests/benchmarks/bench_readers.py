@@ -92,9 +92,10 @@ back exactly the values written. Medians of 5 reads.
                  "under 1 s"], rows)}
 
 Goal (issue 15): 1e6 rows in under 1 s. Measured on {machine_line()}, load average
-{load:.1f} at the start; the machine is shared, so read the ratios: gmpc's reader is
-numpy's parser after a sniff of the first 200 lines, and falls back to a line-by-line
-reader only to name a bad line.
+{load:.1f} at the start; the machine is shared, so read the ratios. gmpc sniffs the
+first 200 lines, hands the body to pandas' C parser (`read_csv`, `engine="c"`, exact
+float64) with the dialect found, and falls back to its line-by-line reader only to
+name a bad line.
 """
     write_section("readers", body)
 

@@ -25,7 +25,7 @@ def _write(tmp_path, name, text):
     return p
 
 
-@pytest.mark.parametrize("text", [
+DIALECTS = [
     TAB_NO_HEADER,
     TAB_NO_HEADER.replace("\t", " "),
     TAB_NO_HEADER.replace("\t", "   "),
@@ -40,8 +40,12 @@ def _write(tmp_path, name, text):
     TAB_NO_HEADER.replace("\n", "\r"),
     # quoted cells, as spreadsheets write them
     '"9,510565";"3,090170"\n"8,090170";"5,877853"\n"5,877853";"8,090170"\n',
-], ids=["tab", "space", "spaces", "semicolon", "comma", "comma-space",
-        "semicolon-decimal-comma", "tab-decimal-comma", "crlf", "cr", "quoted"])
+]
+DIALECT_IDS = ["tab", "space", "spaces", "semicolon", "comma", "comma-space",
+               "semicolon-decimal-comma", "tab-decimal-comma", "crlf", "cr", "quoted"]
+
+
+@pytest.mark.parametrize("text", DIALECTS, ids=DIALECT_IDS)
 def test_every_dialect_reads_the_same_points(tmp_path, text):
     p = _write(tmp_path, "points.csv", text)
     np.testing.assert_array_equal(read_points(p), EXPECTED)
@@ -160,8 +164,8 @@ def test_npy_edge_cases(tmp_path):
 
 
 def test_fast_and_careful_paths_agree(tmp_path, rng):
-    # numpy's parser reads clean files; the line-by-line reader finds the bad line. On a
-    # clean file both must give the same float64 values, bit for bit.
+    # pandas' C parser reads clean files; the line-by-line reader finds the bad line. On
+    # a clean file both must give the same float64 values, bit for bit.
     from gmpc.io._dialect import sniff
     from gmpc.io._readers import _fast, _lines, _sample, _slow, _text
 
@@ -177,6 +181,69 @@ def test_fast_and_careful_paths_agree(tmp_path, rng):
     np.testing.assert_array_equal(fast, slow)
     np.testing.assert_allclose(fast, pts, rtol=0, atol=5e-10)
     assert len(list(_lines(text))) == 502  # the comment line holds nothing
+
+
+@pytest.fixture
+def c_parser_always(monkeypatch):
+    """Send every file, however small, through the C parser."""
+    import gmpc.io._readers as readers
+
+    monkeypatch.setattr(readers, "C_PARSER_BYTES", 0)
+    return readers
+
+
+@pytest.mark.parametrize("text", DIALECTS, ids=DIALECT_IDS)
+def test_c_parser_reads_every_dialect(tmp_path, text, c_parser_always):
+    from gmpc.io._dialect import sniff
+
+    p = _write(tmp_path, "points.csv", "Part: ring 4\n# probe A0B0\n" + text)
+    d = sniff(c_parser_always._sample(c_parser_always._text(p)))
+    assert c_parser_always._fast(p, d) is not None  # the C parser did read it
+    np.testing.assert_array_equal(read_points(p), EXPECTED)
+
+
+@pytest.mark.parametrize(("text", "line"), [
+    ("1,2\n3,4,5\n", "line 2 ('3,4,5'): 3 fields, expected 2"),
+    ("1,2\n3,4\n5\n", "line 3 ('5'): 1 fields, expected 2"),
+    ("1,2\n3,\n", "line 2 ('3,'): field 2 ('') is not a number"),
+    ("1,2\n3,1_0\n", "line 2 ('3,1_0'): field 2 ('1_0') is not a number"),
+    ("1,2\n3,inf\n", "line 2 ('3,inf'): field 2 ('inf') is not a finite number"),
+    ("1;2,5\n3;4\n5;x\n", "line 3 ('5;x'): field 2 ('x') is not a number"),
+    ("1 2\n3 4 # ok\n5 NA\n", "line 3 ('5 NA'): field 2 ('NA') is not a number"),
+])
+def test_c_parser_gives_the_bad_line_to_the_careful_reader(tmp_path, text, line,
+                                                          c_parser_always):
+    p = _write(tmp_path, "bad.csv", text)
+    with pytest.raises(InvalidInputError, match=re.escape(f"{p}, {line}")):
+        read_points(p)
+
+
+def test_c_parser_reads_doubles_exactly(tmp_path, rng, c_parser_always):
+    # 17 significant digits over the whole exponent range: each value read back is the
+    # double written (Python's repr round-trips, so the text names one double exactly)
+    pts = rng.standard_normal((3000, 3)) * 10.0 ** rng.integers(-300, 300, (3000, 3))
+    body = "\n".join(",".join(repr(v) for v in row) for row in pts.tolist())
+    p = _write(tmp_path, "exact.csv", "x,y,z\n" + body + "\n")
+    np.testing.assert_array_equal(read_points(p), pts)
+
+
+def test_a_large_file_takes_the_c_parser_and_still_names_its_bad_line(tmp_path,
+                                                                     monkeypatch):
+    import gmpc.io._readers as readers
+
+    calls = []
+    fast = readers._fast
+    monkeypatch.setattr(readers, "_fast", lambda p, d: calls.append(fast(p, d)) or calls[-1])
+    rows = [f"{i},125;{-i},5;{2 * i}" for i in range(60_000)]
+    p = _write(tmp_path, "big.csv", "X;Y;Z\n" + "\n".join(rows) + "\n")
+    assert p.stat().st_size > readers.C_PARSER_BYTES
+    got = read_points(p)
+    assert len(calls) == 1 and calls[0] is not None and got.shape == (60_000, 3)
+    np.testing.assert_array_equal(got[-1], [59_999.125, -59_999.5, 119_998])
+    rows[54_321] = "54321;oops;1"
+    _write(tmp_path, "big.csv", "X;Y;Z\n" + "\n".join(rows) + "\n")
+    with pytest.raises(InvalidInputError, match=re.escape("line 54323 ('54321;oops;1')")):
+        read_points(p)
 
 
 def test_sample_is_bounded_and_long_files_read(tmp_path):
