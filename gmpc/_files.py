@@ -46,6 +46,12 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
         os.umask(umask)
         os.chmod(tmp_path, 0o666 & ~umask)
         os.replace(tmp_path, target)
+    except OSError as exc:
+        tmp_path.unlink(missing_ok=True)
+        if exc.filename in (None, tmp, str(tmp_path)):
+            # a full disk or a size limit: name the output, not its temporary file
+            raise type(exc)(exc.errno, exc.strerror, str(target)) from None
+        raise
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
