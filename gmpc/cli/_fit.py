@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import geometry
 from .._units import unit_label, unit_words
+from ..errors import DegenerateGeometryError, InvalidInputError
 from ._common import echo_json, exit_with, verdict_status
 from ._format import length, number, rounding_floor, vector
 from ._options import output_unit_option, unit_option
@@ -268,6 +269,24 @@ Methods (-m) and their algorithms (-a), default first:
 """
 
 
+# coordinates per point each feature takes (the geometry functions' own rule)
+_COORDINATES = {"line": (2, 3), "circle": (2, 3), "plane": (3,), "sphere": (3,),
+                "cylinder": (3,)}
+
+
+def _check_coordinates(feature: str, file: str, points) -> None:
+    """Name FILE and --columns, not the library's ``points`` array, for a wrong width."""
+    allowed = _COORDINATES[feature]
+    n = points.shape[1]
+    if n in allowed:
+        return
+    need = " or ".join(str(a) for a in allowed)
+    example = ",".join(str(j) for j in range(allowed[0]))
+    raise InvalidInputError(
+        f"{file} holds {n} coordinate{'s' * (n != 1)} per point; a {feature} needs "
+        f"{need}: choose them with --columns (e.g. --columns {example}).")
+
+
 @click.command(help=_HELP + "\n".join(methods_help().split("; ")))
 @click.argument("feature", type=click.Choice(_FEATURES))
 @click.argument("file", type=click.Path(dir_okay=False))
@@ -356,11 +375,10 @@ def fit(feature: str, file: str, method: str, algorithm: str | None, columns: st
         k = unit_factor(unit, out_unit)
     else:
         points = read_points(file, columns=cols, delimiter=delimiter)
+    _check_coordinates(feature, file, points)
     if k != 1.0:
         points = points * k
     if plot_file is not None and feature == "line" and points.shape[1] != 2:
-        from ..errors import InvalidInputError
-
         raise InvalidInputError(
             f"--plot draws the straightness of points in a plane, but {file} has "
             f"{points.shape[1]} columns; choose two with --columns, e.g. --columns 0,1.")
@@ -368,7 +386,13 @@ def fit(feature: str, file: str, method: str, algorithm: str | None, columns: st
     options = {} if algorithm is None else {"algorithm": algorithm}
     if max_offset is not None:
         options["max_offset"] = max_offset * k
-    result = func(points, method=method, **options)
+    try:
+        result = func(points, method=method, **options)
+    except (InvalidInputError, DegenerateGeometryError) as exc:
+        if not str(exc).startswith("points "):
+            raise
+        # the library names its parameter; the user gave a file
+        raise type(exc)(f"{file}: the {exc}") from None
     scaled = {key: None if v is None else v * k for key, v in (
         ("tolerance", tolerance), ("diameter", diameter),
         ("diameter_tolerance", diameter_tolerance), ("uncertainty", uncertainty))}

@@ -30,8 +30,11 @@ _STYLES = {"least_squares": "-", "minimum_zone": "--", "maximum_inscribed": "-."
 _SECTOR_BELOW = math.radians(300.0)
 
 
-def _fmt(value: float) -> str:
-    return f"{value:.4g}"
+def _fmt(values: list[float]) -> list[str]:
+    """Four significant digits of the largest value, and as many decimals for all."""
+    big = max((abs(v) for v in values if math.isfinite(v)), default=0.0)
+    decimals = max(0, 3 - math.floor(math.log10(big))) if big > 0 else 0
+    return [f"{v + 0.0:.{decimals}f}" for v in values]
 
 
 def _circle_radii(center: np.ndarray, radius: float, theta: np.ndarray) -> np.ndarray:
@@ -201,9 +204,10 @@ def plot_roundness(points: Any, *, unit: str = "mm", tolerance: float | None = N
     _ruler(fig, ax, ticks, radial, sector=sector,
            label=f"deviation from the LS radius R = {ls.radius:.6g} {unit} ({dev_unit})")
 
-    values = ", ".join(f"{_ABBR[m]} {_fmt(fits[m].form_error * factor)}" for m in
-                       ("minimum_zone", "least_squares", "maximum_inscribed",
-                        "minimum_circumscribed") if m in fits)
+    shown = [m for m in ("minimum_zone", "least_squares", "maximum_inscribed",
+                         "minimum_circumscribed") if m in fits]
+    values = ", ".join(f"{_ABBR[m]} {text}" for m, text in zip(
+        shown, _fmt([fits[m].form_error * factor for m in shown]), strict=True))
     arc = "" if not sector else f" ({math.degrees(ls.arc_coverage):.0f}\u00b0 arc)"
     fig.suptitle(title or f"Roundness{arc}: {values} {dev_unit}", fontsize=11, y=0.975)
     caption = ["angle about the LS centre (degrees)"] + notes

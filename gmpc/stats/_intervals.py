@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 from scipy import stats as _st
 
+from .._numbers import pair
 from .._results import Result, result
 from .._validation import (
     as_sample,
@@ -101,8 +102,8 @@ class MeanInterval(Result):
         tq = f"t({_g(self.t_probability)}, {self.df}) = {self.t:.4f}"
         core = f"{_g(self.mean)} {{op}} {self.t:.4f} x {_g(self.std)}/sqrt({self.n})"
         if self.side == "two_sided":
-            return (f"{tq}; mu in {core.format(op='+-')} = "
-                    f"({_g(self.low)}, {_g(self.high)})")
+            low, high = pair(self.low, self.high, digits=7)  # equal decimals
+            return f"{tq}; mu in {core.format(op='+-')} = ({low}, {high})"
         if self.side == "upper":
             return f"{tq}; mu < {core.format(op='+')} = {_g(self.high)}"
         return f"{tq}; mu > {core.format(op='-')} = {_g(self.low)}"

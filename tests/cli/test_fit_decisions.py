@@ -177,3 +177,21 @@ def test_limacon_on_off_origin_data_warns_loudly(circle):
     assert r.exit_code == 0
     assert r.stderr.startswith("Warning: the limacon formula assumes radii at equal angles")
     assert "meaningless" in r.stderr
+
+
+@pytest.mark.parametrize(("feature", "text", "message"), [
+    ("plane", "1,2\n3,4\n5,6\n", "holds 2 coordinates per point; a plane needs 3: choose "
+                                 "them with --columns (e.g. --columns 0,1,2)."),
+    ("circle", "1\n2\n3\n", "holds 1 coordinate per point; a circle needs 2 or 3"),
+    ("circle", "1,2\n3,4\n", ": the points must hold at least 3 points for a circle"),
+    ("circle", "1,1\n1,1\n1,1\n", ": the points are all identical"),
+])
+def test_point_errors_name_the_file_not_the_python_parameter(tmp_path, feature, text,
+                                                            message):
+    # issue 15, section 4: CLI errors name what the user gave, not `points`
+    p = tmp_path / "pts.csv"
+    p.write_text(text)
+    r = run("fit", feature, p)
+    assert r.exit_code == 1
+    assert r.output.startswith(f"Error: {p}") and message in r.output
+    assert "points must have shape" not in r.output

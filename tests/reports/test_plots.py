@@ -443,3 +443,22 @@ def test_import_gmpc_does_not_load_matplotlib_or_lxml():
                          check=True, env={"PYTHONPATH": str(DATASETS.parent)})
     assert out.stdout.split() == ["False", "False"]
 
+
+
+def _decimals(text: str) -> list[int]:
+    return [len(m.group(1)) for m in re.finditer(r"\d\.(\d+)", text)]
+
+
+def test_titles_and_formulas_keep_equal_decimals():
+    # issue 15, section 8: the values one line compares carry the same decimals.
+    # Roundness about 500 uin in inches: MZ 489.0, not "MZ 489" beside "LS 497.1".
+    fig = reports.plot_roundness(roundness_points() / 25.4, unit="in")
+    title = fig._suptitle.get_text()
+    values = re.findall(r"(?:MZ|LS|MIC|MCC) ([\d.]+)", title)
+    assert len(values) == 4 and len({len(v.split(".")[1]) for v in values}) == 1, title
+    # the two ends of the interval: (9.99915, 10.00611), never (9.999148, 10.00611)
+    from gmpc.stats import mean_interval_from_summary
+
+    formula = mean_interval_from_summary(10.00263, 0.009325488, 30).formula
+    ends = formula.rsplit("= ", 1)[1]
+    assert ends == "(9.99915, 10.00611)" and len(set(_decimals(ends))) == 1
