@@ -69,6 +69,8 @@ def _part_file(program: str, part: str | None, dry_run: bool) -> Path | None:
         from ._options import resolve_part
 
         return resolve_part(part, option="--part")
+    if not Path(program).is_file():  # say so before looking for its sidecar
+        raise click.ClickException(f"{program}: no such program file.")
     path = Path(program).with_suffix(".toml")
     if not path.exists():
         raise click.ClickException(f"{path}: no such part file; the program has no sidecar "

@@ -399,8 +399,11 @@ def check_hits(spec: Spec, hits: Any) -> np.ndarray:
 
 def check_layout(spec: Spec, layout: str) -> str:
     """Validate a layout name for the spec's feature."""
-    return check_option(layout, name=f"layout for a {spec.feature}",
-                        choices=LAYOUTS[spec.feature])
+    try:
+        return check_option(layout, name="layout", choices=LAYOUTS[spec.feature])
+    except InvalidInputError as exc:
+        # "layout (...) must": the CLI rewords the parameter as its flag, --layout
+        raise InvalidInputError(f"{str(exc)[:-1]} for a {spec.feature}.") from None
 
 
 def detection_probability(feature: str, *, n_points: int | None = None,

@@ -171,3 +171,11 @@ def test_zero_to_rounding_prints_zero_in_the_plan_report():
     text = format_plan(fuzzy)
     assert "escape rate       0 (beta" in text and "e-16" not in text
     assert "detection P       1 (target" in text
+
+
+def test_a_layout_the_feature_cannot_use_names_the_flag():
+    # issue 15, section 4: the library's `layout` is the CLI's --layout
+    r = run("plan", "circle", "--cone-angle", "10", "--layout", "grid")
+    assert r.exit_code == 1
+    assert r.output == ("Error: --layout ('grid') must be one of 'equal', 'inclusive', "
+                        "'jittered', 'random' for a circle.\n")

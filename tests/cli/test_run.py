@@ -133,3 +133,12 @@ def test_a_bad_output_folder_is_reported_before_running(prog, tmp_path):
 def test_max_steps(prog):
     res = invoke("run", prog, "--dry-run", "--answer", "N.SC2=1000", "--max-steps", "50")
     assert res.exit_code == 1 and "error[E0405]" in res.stderr
+
+
+def test_a_missing_program_is_named_before_its_sidecar(tmp_path, monkeypatch):
+    # not "nosuch.toml: no such part file": the file the user typed is the one missing
+    monkeypatch.chdir(tmp_path)
+    for extra in ((), ("--dry-run",)):
+        r = CliRunner().invoke(cli, ["run", "nosuch.avail", *extra])
+        assert r.exit_code == 1
+        assert r.output == "Error: nosuch.avail: no such program file.\n"

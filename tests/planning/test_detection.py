@@ -220,8 +220,8 @@ def test_bad_input_messages():
 
 def test_layout_must_suit_the_feature():
     with pytest.raises(InvalidInputError, match=re.escape(
-            "layout for a circle ('grid') must be one of 'equal', 'inclusive', 'jittered', "
-            "'random'.")):
+            "layout ('grid') must be one of 'equal', 'inclusive', 'jittered', 'random' for a "
+            "circle.")):
         detection_probability("circle", cone_angle=5, n_points=10, layout="grid")
 
 

@@ -150,7 +150,8 @@ def test_json_ready():
      "a defect of depth 0.01 never clears the threshold 0.02 without probe noise, so no "
      "number of points finds it."),
     (dict(cone_angle=5, layout="hammersley"),
-     "layout for a circle ('hammersley') must be one of"),
+     "layout ('hammersley') must be one of 'equal', 'inclusive', 'jittered', 'random' "
+     "for a circle."),
 ])
 def test_errors(kwargs, msg):
     with pytest.raises(InvalidInputError, match=re.escape(msg)):
