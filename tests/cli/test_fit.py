@@ -91,8 +91,8 @@ def test_degenerate_input_is_one_line(tmp_path):
     p.write_text("0,0\n1,1\n2,2\n")
     out = run("fit", "circle", p)
     assert out.exit_code == 1
-    assert out.output.strip() == ("Error: points are collinear; a circle needs points "
-                                  "that are not all on one line.")
+    assert out.output.strip() == (f"Error: {p}: the points are collinear; a circle needs "
+                                  "points that are not all on one line.")
 
 
 def test_unknown_method():
