@@ -109,7 +109,6 @@ def _unit_of(param: str) -> str | None:
 
 def format_fit(feature: str, fit, *, unit: str | None = None, floor: float = 0.0) -> str:
     """Human-readable summary of a fit; lengths in `unit`, 0 below `floor`."""
-    d = fit.to_dict()
     method = fit.method.replace("_", " ")
     head = f"{feature} fit: {method}, {fit.n_points} points ({fit.algorithm})"
     lines = [head + (f"; lengths in {unit_words(unit)}" if unit else "")]
@@ -140,7 +139,8 @@ def format_fit(feature: str, fit, *, unit: str | None = None, floor: float = 0.0
     row("rms residual", ln(fit.rms, ".6g"))
     if feature == "circle":
         row("arc coverage", f"{math.degrees(fit.arc_coverage):.2f} deg")
-    errs = d.get("std_errors")
+    # the property, not to_dict(): that converts every residual to a list
+    errs = getattr(fit, "std_errors", None)
     if errs:
         parts = []
         for k, v in errs.items():
@@ -212,6 +212,8 @@ def format_rectangle(res, *, unit: str | None = None) -> str:
 
 def _decisions(feature: str, fit, *, tolerance, diameter, diameter_tolerance, uncertainty):
     """(name, Decision) for each toleranced characteristic."""
+    if tolerance is None and diameter is None:
+        return []  # no decision asked: spare scipy.stats its import
     from ..stats import conformance_decision
 
     u = 0.0 if uncertainty is None else uncertainty
