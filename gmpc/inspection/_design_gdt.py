@@ -1,6 +1,7 @@
 """GD&T callouts of a design's ``[[inspect]]`` entries: reading and checking them.
 
-A circle may carry ``position``; a side-face line ``parallelism``,
+A circle may carry ``position`` and ``concentricity`` (to another inspected circle on
+the same axis); a side-face line ``parallelism``,
 ``perpendicularity`` and ``angularity``, each to another inspected line (see
 ``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
@@ -11,13 +12,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .._config import Table
 from ._design import Characteristic, InspectFeature
 
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
 ORIENTATION = ("parallelism", "perpendicularity", "angularity")
-CALLOUTS = ("position",) + ORIENTATION
+CALLOUTS = ("position", "concentricity") + ORIENTATION
 # The basic angle (degrees) between two side faces: opposite faces are parallel.
 _OPPOSITE = {frozenset(("front", "back")), frozenset(("left", "right"))}
 
@@ -50,7 +53,8 @@ def read_callout(t: Table, q: str, *, name: str, geometry: dict,
         if q == "angularity":
             angle = sub.real("angle", nonnegative=True)
         spec = {"datum": ref.upper(), "angle": angle}
-        criterion = "minimum_zone"
+        # Concentricity locates the least-squares centre; orientation takes the zone.
+        criterion = "least_squares" if q == "concentricity" else "minimum_zone"
     sub.close()
     geometry.setdefault("callouts", {})[q] = spec
     return Characteristic(feature=name, quantity=q, criterion=criterion, nominal=None,
@@ -68,11 +72,31 @@ def _check_line(t: Table, key: str, ref: str, features: dict) -> InspectFeature:
     return features[ref]
 
 
+def _check_coaxial(t: Table, f: InspectFeature, ref: str, features: dict) -> None:
+    key = f"{t.where('concentricity')}.datum"
+    circles = ", ".join(k for k, g in features.items() if g.kind == "circle" and k != f.name)
+    if ref == f.name:
+        raise t.error(f"names the toleranced circle {ref!r} itself; the datum is another "
+                      "inspected circle on the same axis.", key=key)
+    if ref not in features or features[ref].kind != "circle":
+        raise t.error(f"names {ref!r}, which is not another inspected circle (the circles: "
+                      f"{circles or 'none'}).", key=key)
+    a = np.asarray(f.geometry["center"], dtype=float)[:2]
+    b = np.asarray(features[ref].geometry["center"], dtype=float)[:2]
+    if float(np.hypot(*(a - b))) > 1e-9 * max(1.0, float(np.abs(a).max())):
+        raise t.error(f"names {ref!r}, centred at ({b[0]:g}, {b[1]:g}), but "
+                      f"{f.name!r} is centred at ({a[0]:g}, {a[1]:g}): concentricity "
+                      "needs two circles on one axis.", key=key)
+
+
 def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
     for f, t in zip(inspect, tables, strict=True):
         for q, spec in f.geometry.get("callouts", {}).items():
+            if q == "concentricity":
+                _check_coaxial(t, f, spec["datum"], features)
+                continue
             if q == "position":
                 key = f"{t.where(q)}.datums"
                 faces = {_check_line(t, key, r, features).face for r in spec["datums"]}

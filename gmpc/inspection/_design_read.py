@@ -282,6 +282,9 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
             if k not in own and t.has(k):
                 raise t.fail(k, f"applies to a {other}, not to a {kind} (a {kind} takes "
                                 f"{listed}).")
+    if kind == "circle" and t.has("coaxiality"):
+        raise t.fail("coaxiality", "a circle is one cross-section, so its axis is not "
+                     "measured: give concentricity, the location of its centre (ISO 1101).")
     given = [k for k in TOLERANCES[kind] if t.has(k)]
     if not given:
         raise t.error(f"a {kind} needs a tolerance: give {listed}.", key=t.key)

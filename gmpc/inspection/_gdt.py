@@ -33,10 +33,11 @@ def _lift(points2d: np.ndarray) -> np.ndarray:
 
 
 def _frame(design, datum_names, lines: dict, edge_frames: Callable):
+    """A|B(|C): the block's top, then inspected side lines or a circle."""
     from ..gdt import datum_feature, datum_frame
 
-    block = next(f for f in design.inspect if f.name == datum_names[0]).geometry
-    length, width = block["length"], block["width"]
+    block = next(f for f in design.part["features"] if f["name"] == design.datum)
+    length, width = float(block["length"]), float(block["width"])
     g = np.linspace(0.0, 1.0, 4)
     u, v = (a.ravel() for a in np.meshgrid(g, g))
     # The primary: the block's top, the plane of the measured sections (part z = 0
@@ -45,9 +46,14 @@ def _frame(design, datum_names, lines: dict, edge_frames: Callable):
     specs = [datum_feature(top, label="A", outward=[0.0, 0.0, 1.0])]
     for label, name in zip(("B", "C"), datum_names, strict=False):
         f = next(f for f in design.inspect if f.name == name)
+        pts = _lift(np.asarray(lines[name]))
+        if f.kind == "circle":
+            # A datum bore or boss: its inscribed or circumscribed circle (ISO 5459).
+            specs.append(datum_feature(pts, label=label, feature="hole"
+                                       if f.geometry["inner"] else "shaft"))
+            continue
         normal = edge_frames(length, width)[f.face][1]
-        specs.append(datum_feature(_lift(np.asarray(lines[name])), label=label,
-                                   outward=[normal[0], normal[1], 0.0]))
+        specs.append(datum_feature(pts, label=label, outward=[normal[0], normal[1], 0.0]))
     return datum_frame(*specs)
 
 
@@ -86,6 +92,10 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
                 out[f"{f.name}.{q}"] = _position(design, f, spec, points, edge_frames)
                 continue
             frame = _frame(design, (spec["datum"],), points, edge_frames)
+            if q == "concentricity":
+                res = gdt.concentricity(_lift(points[f.name]), frame.B)
+                out[f"{f.name}.{q}"] = float(res.value)
+                continue
             options = {"angle": spec["angle"]} if q == "angularity" else {}
             res = getattr(gdt, q)(_lift(points[f.name]), frame.B, feature="line",
                                   secondary=frame.A, **options)

@@ -147,9 +147,11 @@ def _callouts_plan():
 
 def test_plan_gives_the_callouts_uncertainty_and_limits():
     plan = _callouts_plan()
-    for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position"):
+    uppers = {"LEFT.perpendicularity": 0.004, "BACK.parallelism": 0.004,
+              "BORE.position": 0.008, "CBORE.concentricity": 0.006}
+    for name, upper in uppers.items():
         c = plan.characteristic(name)
-        assert c.upper == pytest.approx(0.008 if name == "BORE.position" else 0.004)
+        assert c.upper == pytest.approx(upper)
         assert 0 < c.expanded_uncertainty < 0.002
         assert c.acceptance_high == pytest.approx(c.upper - c.expanded_uncertainty)
 
@@ -160,7 +162,8 @@ def test_lot_decides_the_callouts():
     inspected = [p for p in lot.parts if p.inspected]
     assert inspected
     for p in inspected:
-        for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position"):
+        for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position",
+                     "CBORE.concentricity"):
             c = plan.characteristic(name)
             # The measured value is within a few U of the truth (8 points per side).
             assert abs(p.values[name] - p.truth[name]) < 3 * c.expanded_uncertainty
@@ -200,34 +203,45 @@ def _both(*edits):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (_set(1, "perpendicularity", {"tolerance": 0.004, "datum": "BORE"}),
-     "inspect[1].perpendicularity.datum: names 'BORE', which is not an inspected line "
+    (_set(2, "perpendicularity", {"tolerance": 0.004, "datum": "BORE"}),
+     "inspect[2].perpendicularity.datum: names 'BORE', which is not an inspected line "
      "(the lines: LEFT, FRONT, BACK)."),
-    (_set(1, "perpendicularity", {"tolerance": 0.004, "datum": "left"}),
-     "inspect[1].perpendicularity.datum: names the toleranced line 'LEFT' itself"),
-    (_set(1, "parallelism", {"tolerance": 0.004, "datum": "FRONT"}),
-     "inspect[1].parallelism.datum: names 'FRONT' on the front face, which is "
+    (_set(2, "perpendicularity", {"tolerance": 0.004, "datum": "left"}),
+     "inspect[2].perpendicularity.datum: names the toleranced line 'LEFT' itself"),
+    (_set(2, "parallelism", {"tolerance": 0.004, "datum": "FRONT"}),
+     "inspect[2].parallelism.datum: names 'FRONT' on the front face, which is "
      "perpendicular to the left face: the callout is perpendicularity."),
-    (_both(_set(3, "parallelism", None),
-           _set(3, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"})),
-     "inspect[3].perpendicularity.datum: names 'FRONT' on the front face, which is "
+    (_both(_set(4, "parallelism", None),
+           _set(4, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"})),
+     "inspect[4].perpendicularity.datum: names 'FRONT' on the front face, which is "
      "parallel to the back face: the callout is parallelism."),
-    (_set(1, "angularity", {"tolerance": 0.004, "datum": "FRONT", "angle": 30}),
-     "inspect[1].angularity.angle: must be the design's angle between the left and "
+    (_set(2, "angularity", {"tolerance": 0.004, "datum": "FRONT", "angle": 30}),
+     "inspect[2].angularity.angle: must be the design's angle between the left and "
      "front faces (90 degrees), got 30."),
-    (_set(1, "perpendicularity", {"tolerance": 0.004, "datums": ["FRONT"]}),
-     "inspect[1].perpendicularity.datum: is required but missing."),
-    (_set(1, "perpendicularity", {"datum": "FRONT"}),
-     "inspect[1].perpendicularity.tolerance: is required but missing."),
+    (_set(2, "perpendicularity", {"tolerance": 0.004, "datums": ["FRONT"]}),
+     "inspect[2].perpendicularity.datum: is required but missing."),
+    (_set(2, "perpendicularity", {"datum": "FRONT"}),
+     "inspect[2].perpendicularity.tolerance: is required but missing."),
     (_set(0, "diameter", None),
      "inspect[0].position.modifier: MMC takes its bonus from the circle's size: give "
      "the circle a diameter tolerance with both limits."),
     (_set(0, "diameter", {"upper": 0.01}), "inspect[0].position.modifier: MMC"),
+    (_set(1, "concentricity", {"tolerance": 0.006, "datum": "cbore"}),
+     "inspect[1].concentricity.datum: names the toleranced circle 'CBORE' itself"),
+    (_set(1, "concentricity", {"tolerance": 0.006, "datum": "LEFT"}),
+     "inspect[1].concentricity.datum: names 'LEFT', which is not another inspected "
+     "circle (the circles: BORE)."),
+    (lambda d: d["features"][2].update(center=[3.0, 3.25]),
+     "inspect[1].concentricity.datum: names 'BORE', centred at (3, 3), but 'CBORE' is "
+     "centred at (3, 3.25): concentricity needs two circles on one axis."),
+    (_set(1, "coaxiality", {"tolerance": 0.006, "datum": "BORE"}),
+     "inspect[1].coaxiality: a circle is one cross-section, so its axis is not measured: "
+     "give concentricity, the location of its centre (ISO 1101)."),
     (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
      "inspect[0].perpendicularity: applies to a line, not to a circle (a circle takes "
-     "roundness, diameter or position)."),
-    (_set(1, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
-     "inspect[1].position: applies to a circle, not to a line (a line takes "
+     "roundness, diameter, position or concentricity)."),
+    (_set(2, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
+     "inspect[2].position: applies to a circle, not to a line (a line takes "
      "straightness, parallelism, perpendicularity or angularity)."),
     (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
                           "modifier": "MAX"}),
@@ -255,7 +269,28 @@ def test_a_bore_off_its_design_centre():
     part = draw_part(_callouts(rfs), np.random.default_rng(0), defect=False, mean=True)
     assert part.truth["BORE.position"] == pytest.approx(0.010, abs=1e-9)
     assert part.truth["BORE.diameter"] == pytest.approx(2 * 1.5195, abs=1e-9)
-    assert not part.conforming and part.nonconforming == ("BORE.position",)
+    # The counterbore stayed where it was drawn: 0.005 off the bore's axis.
+    assert part.truth["CBORE.concentricity"] == pytest.approx(0.010, abs=1e-9)
+    assert part.nonconforming == ("BORE.position", "CBORE.concentricity")
     # The run file the simulated CMM measures has the bore where the truth puts it.
     bore = next(f for f in part.data["features"] if f["name"] == "bore")
     assert bore["center"] == pytest.approx([3.003, 2.996], abs=1e-12)
+
+
+def test_concentricity_of_a_counterbore_to_the_bore():
+    # The counterbore lands 0.003 along x, the bore (the datum) -0.004 along y, both
+    # round: the counterbore's centre is 0.005 from the datum axis, a zone of 0.010.
+    def edit(d):
+        _sides()(d)
+        d["process"]["surfaces"]["bore"] = {"y": -0.004}
+        d["process"]["surfaces"]["cbore"] = {"x": 0.003}
+    assert _truth(_callouts(edit))["CBORE.concentricity"] == pytest.approx(0.010,
+                                                                           abs=1e-9)
+    # The bore's three lobes leave its inscribed circle centred (the lobes are
+    # symmetric): the value does not change.
+    def lobed(d):
+        edit(d)
+        d["process"]["surfaces"]["bore"]["lobes"] = [
+            {"order": 3, "amplitude": 0.0005, "phase": 10.0}]
+    assert _truth(_callouts(lobed))["CBORE.concentricity"] == pytest.approx(0.010,
+                                                                            abs=1e-9)
