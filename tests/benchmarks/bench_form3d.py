@@ -140,7 +140,7 @@ def ms(t: float | None) -> str:
 
 
 def row(what, n, fit, t_fit, t_lp, goal=None):
-    ratio = "-" if t_lp is None else f"{t_lp / t_fit:.0f}x"
+    ratio = "-" if t_lp is None else f"{t_lp / t_fit:.2g}x"
     cells = [what, f"{n:.0e}", ms(t_fit), ms(t_lp), ratio,
              "yes" if fit.certified else "no", goal or "-"]
     print(cells, flush=True)
@@ -217,6 +217,7 @@ def bench_sphere(n, rng, rows):
 
 def main() -> None:
     rng = np.random.default_rng(20261216)
+    load_start = os.getloadavg()[0]
     rows: list[list[str]] = []
     gmpc.fit_cylinder(cylinder(100, rng), method="minimum_zone")  # imports, warm-up
     for n in (1_000, 10_000, 100_000):
@@ -229,8 +230,10 @@ def main() -> None:
     body = "\n".join([
         "## Form in space: cylinders, spheres, lines (tests/benchmarks/bench_form3d.py)",
         "",
-        f"Measured on {machine_line()}, BLAS on one thread; medians of 5 calls (one call "
-        "above 1 s). The LP route is one linearised Chebyshev LP over every point (a "
+        f"Measured on {machine_line()}, BLAS on one thread, load average "
+        f"{load_start:.1f} at the start and {os.getloadavg()[0]:.1f} at the end (the "
+        "machine is shared: read the ratios); medians of 5 calls (one call above 1 s). "
+        "The LP route is one linearised Chebyshev LP over every point (a "
         "lower bound of its time: the exact route solves two or three); gmpc's time "
         "includes the least-squares reference, the exact solution and its global "
         "certificate.",
