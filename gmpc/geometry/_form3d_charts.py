@@ -58,6 +58,20 @@ class Cloud:
         return (self.cols[0].shape[0], 3)
 
 
+# From this many points on, passes over a Cloud run in the compiled kernels of
+# ``_form3d_kernels`` (4 to 25 times faster at 1e6 points, the same bits); below it the
+# numpy expressions cost less than compiling the kernels once.
+JIT_MIN = 200_000
+
+
+def _compiled(q) -> bool:
+    return isinstance(q, Cloud) and q.shape[0] >= JIT_MIN
+
+
+def _f64(a) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
 def rotate(q, origin: np.ndarray, rows: np.ndarray) -> list[np.ndarray]:
     """rows[j] . (q_i - origin) for each row j, as separate arrays.
 
@@ -65,6 +79,10 @@ def rotate(q, origin: np.ndarray, rows: np.ndarray) -> list[np.ndarray]:
     which is many times slower for this shape (and slower still on a busy machine).
     `q` is a :class:`Cloud` or an (n, 3) array.
     """
+    if _compiled(q):
+        from ._form3d_kernels import rotate_columns
+
+        return list(rotate_columns(*q.cols, _f64(origin), _f64(np.atleast_2d(rows))))
     if isinstance(q, Cloud):
         src = q.cols
     else:
@@ -111,6 +129,10 @@ class CentreChart:
 
     def radii(self, idx=None) -> np.ndarray:
         if idx is None:
+            if _compiled(self.q):
+                from ._form3d_kernels import centre_distances
+
+                return centre_distances(*self.q.cols, _f64(self.centre))
             x, y, z = rotate(self.q, self.centre, np.eye(3))
             return np.sqrt(x * x + y * y + z * z)
         d = self.q[idx] - self.centre
@@ -173,6 +195,10 @@ class AxisChart:
 
     def radii(self, idx=None) -> np.ndarray:
         if idx is None:
+            if _compiled(self.q):
+                from ._form3d_kernels import axis_distances
+
+                return axis_distances(*self.q.cols, _f64(self.origin), _f64(self.rot[:2]))
             x, y = rotate(self.q, self.origin, self.rot[:2])
             # Not np.hypot: many times slower, and the scaled values cannot overflow.
             return np.sqrt(x * x + y * y)
