@@ -18,15 +18,18 @@ __all__ = ["rotate_columns", "axis_distances", "centre_distances"]
 
 
 @jit
+def _rel(c0, c1, c2, origin, i):
+    return c0[i] - origin[0], c1[i] - origin[1], c2[i] - origin[2]
+
+
+@jit
 def rotate_columns(c0, c1, c2, origin, rows):
     """out[j, i] = rows[j] . (q_i - origin), q_i = (c0[i], c1[i], c2[i])."""
     n = c0.shape[0]
     k = rows.shape[0]
     out = np.empty((k, n))
     for i in range(n):
-        d0 = c0[i] - origin[0]
-        d1 = c1[i] - origin[1]
-        d2 = c2[i] - origin[2]
+        d0, d1, d2 = _rel(c0, c1, c2, origin, i)
         for j in range(k):
             out[j, i] = d0 * rows[j, 0] + d1 * rows[j, 1] + d2 * rows[j, 2]
     return out
@@ -38,9 +41,7 @@ def axis_distances(c0, c1, c2, origin, rows):
     n = c0.shape[0]
     out = np.empty(n)
     for i in range(n):
-        d0 = c0[i] - origin[0]
-        d1 = c1[i] - origin[1]
-        d2 = c2[i] - origin[2]
+        d0, d1, d2 = _rel(c0, c1, c2, origin, i)
         x = d0 * rows[0, 0] + d1 * rows[0, 1] + d2 * rows[0, 2]
         y = d0 * rows[1, 0] + d1 * rows[1, 1] + d2 * rows[1, 2]
         out[i] = np.sqrt(x * x + y * y)
@@ -53,8 +54,6 @@ def centre_distances(c0, c1, c2, centre):
     n = c0.shape[0]
     out = np.empty(n)
     for i in range(n):
-        d0 = c0[i] - centre[0]
-        d1 = c1[i] - centre[1]
-        d2 = c2[i] - centre[2]
+        d0, d1, d2 = _rel(c0, c1, c2, centre, i)
         out[i] = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     return out
