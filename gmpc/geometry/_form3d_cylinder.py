@@ -2,7 +2,7 @@
 
 The three criteria share one set-up:
 
-* the reference axis is the least-squares axis (of at most 4096 points evenly taken
+* the reference axis is the least-squares axis (of at most 1024 points evenly taken
   from the input), and the **feasible region** is every axis that crosses both end
   planes (the planes normal to the reference axis through the first and the last point
   along it) within `max_offset` of the reference axis; by default 0.2 times the
