@@ -12,6 +12,7 @@ from click.testing import CliRunner
 from gmpc.cli import cli
 from gmpc.errors import InvalidInputError
 from gmpc.inspection import design_from_dict, plan_inspection, read_design, write_program
+from gmpc.inspection._design_gdt import CALLOUTS
 from gmpc.inspection._dmis_program import dmis_program_text
 from gmpc.inspection._measure import MeasurementSession, decide_part
 from gmpc.inspection._process import draw_part
@@ -25,14 +26,16 @@ def plans():
     return {"quick": quick_plan(), "cast": plan_inspection(read_design(CAST), runs=4),
             "block": plan_inspection(read_design(BLOCK), runs=4),
             "position": plan_inspection(read_design(CAST.with_name(
-                "cast_bore_position.toml")), runs=4)}
+                "cast_bore_position.toml")), runs=4),
+            "callouts": plan_inspection(read_design(CAST.with_name(
+                "cast_bore_callouts.toml")), runs=4)}
 
 
 def _dmis(plan):
     return dmis_program_text(plan.design_obj, plan.features, source=plan.design)
 
 
-@pytest.mark.parametrize("which", ["quick", "cast", "block", "position"])
+@pytest.mark.parametrize("which", ["quick", "cast", "block", "position", "callouts"])
 def test_the_dmis_plan_takes_the_avail_program_s_points_and_values(plans, which):
     plan = plans[which]
     design = plan.design_obj
@@ -57,7 +60,7 @@ def test_the_dmis_plan_takes_the_avail_program_s_points_and_values(plans, which)
         outputs = {o["label"]: o["values"] for o in res.outputs if o["label"][:2] == "TA"}
         for f in design.inspect:
             for c in f.characteristics:
-                if c.quantity == "position":  # evaluated by gmpc, as for AVAIL
+                if c.quantity in CALLOUTS:  # GD&T: evaluated by gmpc, as for AVAIL
                     continue
                 label = next(lab for lab in outputs if lab.startswith(f"TA({f.name}_") and
                              _quantity(lab, f.name) == c.quantity)
