@@ -144,7 +144,7 @@ def _tolerances(f: InspectFeature) -> dict[str, str]:
     out = {}
     for c in f.characteristics:
         if c.quantity not in _SUFFIX:
-            continue  # a position callout: gmpc evaluates it from the measured points
+            continue  # a GD&T callout: gmpc evaluates it from the measured points
         label = f"T({n}_{_SUFFIX[c.quantity]})"
         if c.form:
             out[c.quantity] = f"{label}=TOL/{_TOL[c.quantity]},{_num(c.upper)}"
