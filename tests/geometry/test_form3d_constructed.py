@@ -56,6 +56,13 @@ def test_line_in_space_returns_the_constructed_zone(offset, seed):
     assert fit.certified, fit.notes
     assert set(contacts) <= {c.index for c in fit.contacts}
     assert fit.normal is None and fit.deviations.min() >= 0
+    # .point and .direction are the zone's axis: the points' distances from that line,
+    # recomputed here, are the deviations (to the rounding of coordinates up to 1000
+    # mm, about 1e-13), and twice the largest is the zone.
+    dist = np.linalg.norm(np.cross(pts - fit.point, fit.direction), axis=1)
+    assert abs(np.linalg.norm(fit.direction) - 1) <= 1e-15
+    assert np.abs(dist - fit.deviations).max() <= 1e-12
+    assert abs(2 * dist.max() - fit.form_error) <= 1e-9 * diameter
 
 
 @pytest.mark.parametrize("kind", ["mz", "mic"])
