@@ -54,9 +54,10 @@ def test_a_write_that_fails_leaves_no_partial_file(tmp_path, args, output):
     files = sorted(p.name for p in tmp_path.iterdir())
     proc = subprocess.run([sys.executable, "-m", "gmpc", *args], cwd=tmp_path,
                           preexec_fn=_limit, capture_output=True, text=True,
-                          # no bytecode: Python would write it truncated under the limit
+                          # No bytecode and no numba cache: Python would write them
+                          # truncated under the limit, numba would fail on a fresh clone.
                           env={"PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg",
-                               "PYTHONDONTWRITEBYTECODE": "1",
+                               "PYTHONDONTWRITEBYTECODE": "1", "NUMBA_DISABLE_JIT": "1",
                                "MPLCONFIGDIR": str(tmp_path / ".mpl"),
                                "PYTHONPATH": str(ROOT)}, timeout=300)
     assert proc.returncode == 1, proc.stderr
