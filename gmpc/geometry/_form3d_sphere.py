@@ -135,10 +135,10 @@ def _outside(q, c_ref, kind: str, region: float):
         if cap > 90.0:
             return DegenerateGeometryError(
                 f"the points do not bound an inscribed sphere in the feasible region: "
-                f"they surround the least-squares centre, but {q.shape[0]} points leave "
-                f"room for an empty sphere that keeps growing until its centre is more "
-                f"than max_offset={region:.6g} from it; give more points or a larger "
-                "max_offset.")
+                f"they surround the least-squares centre (a cap of {cap:.1f} degrees "
+                f"half-angle), but too sparsely or too narrowly: an empty sphere keeps "
+                f"growing until its centre is more than max_offset={region:.6g} from it; "
+                "give more points, more of the sphere, or a larger max_offset.")
         return DegenerateGeometryError(
             f"the points do not bound an inscribed sphere: they cover a cap of "
             f"{cap:.1f} degrees half-angle about the least-squares centre, and an empty "

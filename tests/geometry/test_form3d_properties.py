@@ -136,7 +136,7 @@ def test_caps_down_to_thirty_degrees(half_deg):
     assert abs(fit.radius - 25) < 0.01
 
 
-@pytest.mark.parametrize("half_deg", [30, 80])
+@pytest.mark.parametrize("half_deg", [30, 80, 92])
 def test_cap_too_small_for_an_inscribed_sphere(half_deg):
     pts = _cap(np.random.default_rng(half_deg), 600, half_deg)
     with pytest.raises(DegenerateGeometryError, match=r"cap of \d+\.\d degrees half-angle"):
