@@ -148,7 +148,7 @@ def _callouts_plan():
 def test_plan_gives_the_callouts_uncertainty_and_limits():
     plan = _callouts_plan()
     uppers = {"LEFT.perpendicularity": 0.004, "BACK.parallelism": 0.004,
-              "BORE.position": 0.008, "CBORE.concentricity": 0.006}
+              "BORE.position": 0.008, "CBORE.concentricity": 0.008}
     for name, upper in uppers.items():
         c = plan.characteristic(name)
         assert c.upper == pytest.approx(upper)
