@@ -12,7 +12,6 @@ import os
 import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -92,7 +91,6 @@ def _where(path: Path, number: int, line: str) -> str:
     return f"{path}, line {number} ({_short(line)!r})"
 
 
-@dataclass
 class Table:
     """Columns of a text table, with the line number of every row for messages.
 
@@ -103,21 +101,49 @@ class Table:
     names : list of str
         Column names, from the header row (or ``col1``, ``col2``, ... without one).
     rows : list of list of str
-        The raw cells.
+        The raw cells (built on first use when the table was read column-wise).
     lines : list of int
         The 1-based file line of each row.
     dialect : Dialect
         How the file is written (delimiter, decimal mark, header).
     """
 
-    path: str
-    names: list[str]
-    rows: list[list[str]] = field(repr=False)
-    lines: list[int] = field(repr=False)
-    dialect: Dialect | None = field(default=None, repr=False)
+    __slots__ = ("path", "names", "dialect", "_rows", "_lines", "_columns", "_text")
+
+    def __init__(self, path: str, names: list[str], rows: list[list[str]] | None = None,
+                 lines: Sequence[int] | None = None, dialect: Dialect | None = None, *,
+                 columns: list[np.ndarray] | None = None, text: str | None = None) -> None:
+        if (rows is None) == (columns is None):
+            raise TypeError("Table needs exactly one of rows and columns")
+        self.path = path
+        self.names = names
+        self.dialect = dialect
+        self._rows = rows
+        # column-wise: float64 arrays for the columns of numbers, stripped text for the
+        # rest; the file's text is kept to give a number column's cells as written
+        self._columns = columns
+        self._text = text
+        n = len(rows) if rows is not None else len(columns[0]) if columns else 0
+        self._lines = list(range(1, n + 1)) if lines is None else lines
+
+    def __repr__(self) -> str:
+        return f"Table(path={self.path!r}, names={self.names!r})"
+
+    @property
+    def rows(self) -> list[list[str]]:
+        if self._rows is None:
+            cells = (self._cells(j) for j in range(len(self.names)))
+            self._rows = [list(r) for r in zip(*cells, strict=True)]
+        return self._rows
+
+    @property
+    def lines(self) -> list[int]:
+        if not isinstance(self._lines, list):
+            self._lines = list(self._lines)
+        return self._lines
 
     def __len__(self) -> int:
-        return len(self.rows)
+        return len(self._rows) if self._rows is not None else len(self._lines)
 
     def index(self, name: str) -> int:
         """The position of column `name` (exact, else ignoring case)."""
@@ -135,9 +161,15 @@ class Table:
         j = self.index(name)
         name = self.names[j]
         decimal = self.dialect.decimal if self.dialect is not None else "."
-        out = np.empty(len(self.rows))
-        for i, (row, line) in enumerate(zip(self.rows, self.lines, strict=True)):
-            cell = row[j] if j < len(row) else ""
+        if self._columns is not None:
+            col = self._columns[j]
+            fast = (col.copy() if np.isfinite(col).all() else None) if col.dtype.kind == "f" \
+                else _numeric(col, decimal)
+            if fast is not None:
+                return fast
+        out = np.empty(len(self))
+        for i, (cell, line) in enumerate(zip(self.text_column(name), self.lines,
+                                             strict=True)):
             value = to_float(cell, decimal)
             if value is None:
                 raise InvalidInputError(
@@ -154,8 +186,37 @@ class Table:
 
     def text_column(self, name: str) -> list[str]:
         """Return a column's raw cells."""
-        j = self.index(name)
-        return [row[j] if j < len(row) else "" for row in self.rows]
+        return self._cells(self.index(name))
+
+    def _cells(self, j: int) -> list[str]:
+        if self._columns is not None:
+            col = self._columns[j]
+            if col.dtype.kind == "f":
+                col = np.char.strip(_c_read(self._text, self.dialect, dtype=str,
+                                            usecols=[j])[j].to_numpy(dtype=str))
+            return col.tolist()
+        return [row[j] if j < len(row) else "" for row in self._rows]
+
+
+def _numeric(cells: np.ndarray, decimal: str) -> np.ndarray | None:
+    """The cells as finite floats in one vectorised pass, or None to look cell by cell.
+
+    None whenever a cell might be read differently from :func:`to_float` (underscores,
+    a doubtful decimal comma) or is bad, so that the slow path names its line.
+    """
+    if cells.size == 0 or np.char.find(cells, "_").max() >= 0:
+        return None
+    if decimal == ",":
+        commas = np.char.count(cells, ",")
+        if commas.max() > 1 or (np.char.endswith(cells, ",") & (commas > 0)).any() or (
+                (commas > 0) & (np.char.find(cells, ".") >= 0)).any():
+            return None
+        cells = np.char.replace(cells, ",", ".")
+    try:
+        values = cells.astype(np.float64)
+    except ValueError:
+        return None
+    return values if np.isfinite(values).all() else None
 
 
 def _rows(path: Path, text: str, d: Dialect) -> tuple[list[list[str]], list[int]]:
@@ -193,13 +254,80 @@ def read_table(path: PathLike, *, delimiter: str | None = None) -> Table:
     delim = parse_delimiter(delimiter)
     text = _text(p)
     d = sniff(_sample(text), delimiter=delim, path=str(p))
-    rows, numbers = _rows(p, text, d)
     names = list(d.names) if d.names is not None else [f"col{i + 1}"
                                                        for i in range(d.width)]
+    columns = _fast_columns(text, d) if len(text) >= C_PARSER_BYTES else None
+    if columns is not None:
+        return Table(path=str(p), names=names, lines=_data_lines(text, d, len(columns[0])),
+                     dialect=d, columns=columns, text=text)
+    rows, numbers = _rows(p, text, d)
     if not rows:
         raise InvalidInputError(f"{p}: the file holds no data rows (only a header, "
                                 "preamble or comments).")
     return Table(path=str(p), names=names, rows=rows, lines=numbers, dialect=d)
+
+
+def _fast_columns(text: str, d: Dialect) -> list[np.ndarray] | None:
+    """Every column by pandas' C parser, or None to go line by line.
+
+    The columns that are numbers in the sniffed sample are parsed to float64 exactly;
+    the others are kept as stripped text. Only a table that the line-by-line reader
+    would take as it is comes back: a later cell that is not a number, or a row with
+    too many fields, makes pandas fail; one with too few fields shows as an empty last
+    cell. Either sends the whole file the slow way, where the line is named.
+    """
+    if d.data_line is None:
+        return None
+    sample = [split(line, d.delimiter) for number, line in _sample(text)
+              if number >= d.data_line]
+    numeric = [all(to_float(row[k], d.decimal) is not None for row in sample
+                   if k < len(row)) for k in range(d.width)]
+    frame = _c_read(text, d, dtype={k: np.float64 if numeric[k] else str
+                                    for k in range(d.width)})
+    if frame is None or len(frame) == 0 or frame.shape[1] != d.width:
+        return None
+    columns = [frame[k].to_numpy(dtype=np.float64) if numeric[k]
+               else np.char.strip(frame[k].to_numpy(dtype=str)) for k in range(d.width)]
+    last = columns[-1]
+    if last.dtype.kind == "U" and (last == "").any():
+        return None
+    # a double quote the C parser kept (inside a field) is the slow path's job
+    if any(c.dtype.kind == "U" and np.char.startswith(c, '"').any() for c in columns):
+        return None
+    return columns
+
+
+def _c_read(text: str, d: Dialect, *, dtype, usecols=None):
+    """The data rows of `text` by pandas' C parser (None where it fails)."""
+    import pandas as pd
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return pd.read_csv(
+                io.StringIO(text), sep=r"\s+" if d.delimiter is None else d.delimiter,
+                engine="c", header=None, names=list(range(d.width)), index_col=False,
+                skiprows=d.data_line - 1, comment="#", quotechar='"', dtype=dtype,
+                na_filter=False, skip_blank_lines=True, decimal=d.decimal,
+                usecols=usecols, **_c_parser_options())
+    except (ValueError, OverflowError):  # pandas' ParserError is a ValueError
+        return None
+
+
+def _data_lines(text: str, d: Dialect, n: int) -> Sequence[int]:
+    """The file line of each of the n data rows."""
+    first = d.data_line
+    body = text.count("\n", _offset_of_line(text, first)) + (not text.endswith("\n"))
+    if body == n:  # no blank or comment lines among the data
+        return range(first, first + n)
+    return [number for number, _ in _lines(text) if number >= first]
+
+
+def _offset_of_line(text: str, number: int) -> int:
+    at = 0
+    for _ in range(number - 1):
+        at = text.index("\n", at) + 1
+    return at
 
 
 def _select(columns: Columns, names: Sequence[str] | None, width: int, path: Path

@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from gmpc.io import read_points  # noqa: E402
+from gmpc.io import read_points, read_table  # noqa: E402
 from tests.benchmarks._report import (  # noqa: E402
     machine_line,
     markdown_table,
@@ -76,9 +76,14 @@ def main() -> None:
             np.testing.assert_array_equal(base(), pts)
             t_gmpc = median_time(lambda p=path: read_points(p), repeat=5, min_time=0.0)
             t_base = median_time(base, repeat=5, min_time=0.0)
+            table = read_table(path)
+            np.testing.assert_array_equal(table.column(table.names[1]), pts[:, 1])
+            t_table = median_time(lambda p=path, c=table.names[1]: read_table(p).column(c),
+                                  repeat=5, min_time=0.0)
             size = path.stat().st_size / 1e6
-            rows.append([name, f"{size:.0f}", f"{t_gmpc:.2f}", f"{t_base:.2f}",
-                         f"{t_gmpc / t_base:.2f}x", "yes" if t_gmpc < 1.0 else "no"])
+            rows.append([name, f"{size:.0f}", f"{t_gmpc:.2f}", f"{t_table:.2f}",
+                         f"{t_base:.2f}", f"{t_gmpc / t_base:.2f}x",
+                         "yes" if max(t_gmpc, t_table) < 1.0 else "no"])
             print(name, f"gmpc {t_gmpc:.3f} s, loadtxt {t_base:.3f} s", flush=True)
     body = f"""## Reading point files (`gmpc.io.read_points`)
 
@@ -86,16 +91,19 @@ def main() -> None:
 each file under a `.csv` name whatever its dialect; gmpc sniffs the dialect (delimiter,
 decimal mark, header, preamble) from the content, numpy's `loadtxt` is told it (and, for
 decimal commas, given the text with commas replaced). Every row asserts that both read
-back exactly the values written. Medians of 5 reads.
+back exactly the values written. "Table, one column" is `read_table(path).column(name)`,
+what `gmpc stats`, `accept --column`, `tolerance-interval` and `capability` read.
+Medians of 5 reads.
 
-{markdown_table(["dialect", "file (MB)", "gmpc (s)", "numpy.loadtxt (s)", "ratio",
-                 "under 1 s"], rows)}
+{markdown_table(["dialect", "file (MB)", "gmpc points (s)", "gmpc table, one column (s)",
+                 "numpy.loadtxt (s)", "points / loadtxt", "under 1 s"], rows)}
 
 Goal (issue 15): 1e6 rows in under 1 s. Measured on {machine_line()}, load average
 {load:.1f} at the start; the machine is shared, so read the ratios. gmpc sniffs the
 first 200 lines, hands the body to pandas' C parser (`read_csv`, `engine="c"`, exact
 float64) with the dialect found, and falls back to its line-by-line reader only to
-name a bad line.
+name a bad line. Tables go the same way: their columns of numbers are parsed to
+float64 and their text columns kept as text.
 """
     write_section("readers", body)
 
