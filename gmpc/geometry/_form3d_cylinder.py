@@ -90,9 +90,23 @@ class AxisProblem:
 
 
 def _lines_terms(prob: AxisProblem):
+    """terms(cells, idx) -> (distances, levers) of points idx from each cell's centre line.
+
+    The branch and bound asks for the distances and then the levers of the same cells;
+    both come from one computation, kept for the next call with the same two arrays
+    (held, so that a new array can never be mistaken for them).
+    """
     z_lo, z_hi = prob.ref.z_lo, prob.ref.z_hi
+    last: list = [None, None, None]
 
     def terms(cells: np.ndarray, idx: np.ndarray):
+        if last[0] is cells and last[1] is idx:
+            return last[2]
+        out = _terms(cells, idx)
+        last[:] = [cells, idx, out]
+        return out
+
+    def _terms(cells: np.ndarray, idx: np.ndarray):
         loc = prob.rows(idx)
         a = np.column_stack([cells[:, 0], cells[:, 1], np.full(cells.shape[0], z_lo)])
         b = np.column_stack([cells[:, 2], cells[:, 3], np.full(cells.shape[0], z_hi)])
