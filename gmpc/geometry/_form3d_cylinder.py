@@ -54,10 +54,14 @@ _NAMES = {"mz": "minimum_zone", "mic": "maximum_inscribed", "mcc": "minimum_circ
 class AxisProblem:
     """Scaled points, the reference axis and its chart, the region and the tolerance."""
 
-    def __init__(self, points: np.ndarray, *, reference, feature: str):
+    def __init__(self, points: np.ndarray, *, reference, feature: str, scaled=None):
         self.points = points
-        self.centroid, self.scale, self.q = centre_and_scale(points)
-        s, _ = fast_axes(self.q)
+        # `scaled`: (centroid, scale, q, singular values) when the caller has them.
+        if scaled is None:
+            self.centroid, self.scale, self.q = centre_and_scale(points)
+            s, _ = fast_axes(self.q)
+        else:
+            self.centroid, self.scale, self.q, s = scaled
         if s[1] <= _FLAT * s[0]:
             raise DegenerateGeometryError(
                 f"points are collinear; a {feature} needs points spread around an axis.")
@@ -273,12 +277,13 @@ def _cylinder(points: np.ndarray, kind: str, axis_hint, max_offset) -> CylinderF
             "example two or more rings at different heights).")
     ls = cylinder_least_squares(subsample(points), axis_hint=axis_hint)
     region = region_radius(max_offset, ls.radius, "cylinder")
-    prob = AxisProblem(points, reference=(ls.point, ls.axis), feature="cylinder")
+    prob = AxisProblem(points, reference=(ls.point, ls.axis), feature="cylinder",
+                       scaled=(centroid, scale, q, s))
     what = {"mz": "minimum-zone", "mic": "maximum inscribed",
             "mcc": "minimum circumscribed"}[kind]
     sol, certified, note, iters = solve_axis(prob, kind, region / prob.scale, what=what)
     extra = []
-    cover = prob.coverage_deg()
+    cover = prob.coverage_deg() if kind == "mcc" else 360.0
     if kind == "mcc" and cover < 180.0:
         extra.append(f"the points cover only {cover:.1f} degrees around the axis: the "
                      "circumscribed cylinder is set by the chord of the section, not by "
