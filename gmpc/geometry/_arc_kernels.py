@@ -12,7 +12,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["arc_gap", "quadrants_occupied", "arc_coverage_about", "chord_cover"]
+__all__ = ["arc_gap", "quadrants_occupied", "arc_coverage_about", "chord_cover",
+           "profile_pass"]
 
 
 @jit
@@ -46,89 +47,142 @@ def _direction(p):
 
 
 @jit
-def _bucket_gap(x, y, cx, cy, nb):
+def _empty_buckets(nb):
+    # Least and greatest side by side: one cache line per bucket on random access.
+    bk = np.empty((nb, 2))
+    for b in range(nb):
+        bk[b, 0] = np.inf
+        bk[b, 1] = -np.inf
+    return bk
+
+
+@jit
+def _scan_buckets(bk):
     """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
 
-    Buckets keep only their least and greatest pseudo-angle, updated by min and max:
-    data-dependent branches here would cost more than the arithmetic. Gaps between
-    buckets are ranked by `_gap_key` on directions rebuilt from the pseudo-angles.
-    Returns (p_from, p_to, key); key is 4 when every point has one direction.
+    Gaps between buckets are ranked by `_gap_key` on directions rebuilt from the
+    pseudo-angles. Returns (p_from, p_to, key); key is 4 when every point has one
+    direction.
     """
-    plo = np.full(nb, np.inf)
-    phi = np.full(nb, -np.inf)
-    per = nb / 4.0
-    for i in range(x.shape[0]):
-        p = _pseudo_angle(x[i] - cx, y[i] - cy)
-        b = min(int(p * per), nb - 1)
-        plo[b] = min(plo[b], p)
-        phi[b] = max(phi[b], p)
     first = -1
     last = -1
     best = -1.0
     pa = pb = 0.0
-    for b in range(nb):
-        if plo[b] == np.inf:
+    for b in range(bk.shape[0]):
+        if bk[b, 0] == np.inf:
             continue
         if first < 0:
             first = b
         else:
-            ax, ay = _direction(phi[last])
-            bx, by = _direction(plo[b])
+            ax, ay = _direction(bk[last, 1])
+            bx, by = _direction(bk[b, 0])
             key = _gap_key(ax, ay, bx, by)
             if key > best:
-                best, pa, pb = key, phi[last], plo[b]
+                best, pa, pb = key, bk[last, 1], bk[b, 0]
         last = b
     # The wrap-around gap, from the greatest pseudo-angle to the least.
     key = 4.0
-    if phi[last] != plo[first]:
-        ax, ay = _direction(phi[last])
-        bx, by = _direction(plo[first])
+    if bk[last, 1] != bk[first, 0]:
+        ax, ay = _direction(bk[last, 1])
+        bx, by = _direction(bk[first, 0])
         key = _gap_key(ax, ay, bx, by)
     if key > best:
-        best, pa, pb = key, phi[last], plo[first]
+        best, pa, pb = key, bk[last, 1], bk[first, 0]
     return pa, pb, best
 
 
 @jit
-def _with_pseudo_angles(x, y, cx, cy, pa, pb):
-    """A point with pseudo-angle pa and one with pb (the first of each)."""
-    i = j = -1
-    for k in range(x.shape[0]):
-        p = _pseudo_angle(x[k] - cx, y[k] - cy)
-        if p == pa and i < 0:
-            i = k
-        if p == pb and j < 0:
-            j = k
-    return i, j
+def _bucket_gap(x, y, cx, cy, nb):
+    """`_scan_buckets` of the points' pseudo-angles about (cx, cy) in nb buckets.
+
+    Buckets keep only their least and greatest pseudo-angle, updated by min and max:
+    data-dependent branches here would cost more than the arithmetic.
+    """
+    bk = _empty_buckets(nb)
+    per = nb / 4.0
+    for i in range(x.shape[0]):
+        p = _pseudo_angle(x[i] - cx, y[i] - cy)
+        b = min(int(p * per), nb - 1)
+        bk[b, 0] = min(bk[b, 0], p)
+        bk[b, 1] = max(bk[b, 1], p)
+    return _scan_buckets(bk)
+
+
+@jit
+def _angle_between(pa, pb):
+    """The counter-clockwise angle from pseudo-angle pa to pb, in [0, 2 pi).
+
+    From the directions rebuilt from the pseudo-angles: each is within a few units in
+    the last place of the point's own direction, so the angle is exact to rounding.
+    """
+    ax, ay = _direction(pa)
+    bx, by = _direction(pb)
+    gap = math.atan2(ax * by - ay * bx, ax * bx + ay * by)
+    return gap + 2.0 * math.pi if gap < 0.0 else gap
 
 
 @jit
 def arc_gap(x, y, cx, cy):
     """The largest angular gap between the directions from (cx, cy) to the points.
 
-    Linear time: pseudo-angle buckets, then the exact angle between the two points
-    that bound the largest gap. With at least 2n buckets, one bucket spans less than
-    2 pi / n of angle, and the largest gap is at least that, so it lies between
-    buckets; a cache-friendly pass with n / 4 buckets settles most inputs first.
+    Linear time: pseudo-angle buckets, then the exact angle between the two
+    pseudo-angles that bound the largest gap between non-empty buckets. One bucket
+    spans at most 8 / nb radians (d(angle)/d(pseudo-angle) <= 2), so once the best
+    gap between buckets is at least that, no gap inside a bucket can be larger. A
+    cache-friendly pass with n / 4 buckets settles most unordered inputs; otherwise
+    4 n / 3 + 8 buckets always do, since the largest gap is at least 2 pi / n.
     """
     n = x.shape[0]
     if n < 2:
         return 2.0 * math.pi
     gap = 2.0 * math.pi
-    for nb in (max(8, n // 4), 2 * n + 8):
+    for nb in (max(8, n // 4), (4 * n) // 3 + 8):
         pa, pb, key = _bucket_gap(x, y, cx, cy, nb)
         if key >= 4.0:
             return 2.0 * math.pi
-        i, j = _with_pseudo_angles(x, y, cx, cy, pa, pb)
-        ax, ay = x[i] - cx, y[i] - cy
-        bx, by = x[j] - cx, y[j] - cy
-        gap = math.atan2(ax * by - ay * bx, ax * bx + ay * by)
-        if gap < 0.0:
-            gap += 2.0 * math.pi
-        # d(angle)/d(pseudo-angle) <= 2, so one bucket spans at most 8 / nb radians.
+        gap = _angle_between(pa, pb)
         if gap >= 8.0 / nb:
             return gap
     return gap
+
+
+@jit
+def profile_pass(pts, cx, cy, rr):
+    """Radii, their range and RMS about the largest, and the arc coverage, in one pass.
+
+    Fills rr with distance - r_out for the 2-D points about (cx, cy), where r_out is
+    the largest distance. Returns (r_in, r_out, rms, coverage). The first bucket pass
+    of `arc_gap` rides along with the distances; only when it cannot settle the gap
+    does `arc_gap` run on its own.
+    """
+    n = pts.shape[0]
+    nb = max(8, n // 4)
+    bk = _empty_buckets(nb)
+    per = nb / 4.0
+    lo, hi = math.inf, -math.inf
+    for i in range(n):
+        dx, dy = pts[i, 0] - cx, pts[i, 1] - cy
+        d = math.sqrt(dx * dx + dy * dy)
+        rr[i] = d
+        lo = min(lo, d)
+        hi = max(hi, d)
+        p = _pseudo_angle(dx, dy)
+        b = min(int(p * per), nb - 1)
+        bk[b, 0] = min(bk[b, 0], p)
+        bk[b, 1] = max(bk[b, 1], p)
+    ss = 0.0
+    for i in range(n):
+        rr[i] -= hi
+        ss += rr[i] * rr[i]
+    gap = 2.0 * math.pi
+    if n >= 2:
+        pa, pb, key = _scan_buckets(bk)
+        if key < 4.0:
+            gap = _angle_between(pa, pb)
+            if gap < 8.0 / nb:
+                pa, pb, key = _bucket_gap(pts[:, 0], pts[:, 1], cx, cy, (4 * n) // 3 + 8)
+                gap = _angle_between(pa, pb)
+    return lo, hi, math.sqrt(ss / n), 2.0 * math.pi - gap
 
 
 @jit

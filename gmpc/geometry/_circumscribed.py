@@ -52,40 +52,47 @@ def _certified(e: np.ndarray, c: np.ndarray, r: float) -> bool:
     """Whether the centre lies in the hull of its contacts: the optimality condition."""
     if r <= 0.0:
         return False
-    lam, miss = _kernels().support_weights((e - c) / r)
-    return bool(lam.size and lam.min() >= -1e-9 and miss <= 1e-9)
+    return bool(_kernels().hull_certificate((e - c) / r))
 
 
 def _circle_2d(points: np.ndarray) -> CircleFit | None:
     """The compiled path for 2-D input; None when the data are nearly collinear."""
-    rr = np.empty(points.shape[0])
-    (status, cx, cy, r_in, r_out, s0, s1, s2, passes, certified, kx, ky,
-     rms) = _kernels().mcc_circle(points, rounding_tol(1.0), rr)
+    (status, cx, cy, s0, s1, s2, passes, certified, kx,
+     ky) = _kernels().mcc_circle(points, rounding_tol(1.0))
     if status == 1:
         return None
     if status == 2:
         raise ConvergenceError("the minimum circumscribed ball did not converge.")
     from . import _arc_kernels as arc
 
+    n = points.shape[0]
+    dev = np.empty(n)
+    r_in, r_out, rms, cover = arc.profile_pass(points, cx, cy, dev)
     # Coverage about the circle through the points (algebraic fit), not about the
     # circumscribed centre, which always sees an arc's chord as a diameter.
-    x, y = points[:, 0], points[:, 1]
-    chord = arc.chord_cover(x, y, kx, ky)
-    n = points.shape[0]
-    dev = rr
+    chord = arc.chord_cover(points[:, 0], points[:, 1], kx, ky)
     return CircleFit(
         method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
         center=owned(np.array([cx, cy])), radius=r_out, inner_radius=r_in, outer_radius=r_out,
         normal=None, form_error=r_out - r_in, deviations=owned(dev), rms=rms,
-        arc_coverage=arc.arc_coverage_about(x, y, cx, cy),
+        arc_coverage=cover,
         covariance=None, parameter_names=("center_x", "center_y", "radius"),
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
         contacts=tuple(Contact(index=i, role="outer", deviation=float(dev[i]))
                        for i in (s0, s1, s2) if i >= 0),
-        notes=() if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),))
+        notes=_notes(certified, () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)))
 
 
 _ALGORITHM = "Welzl on a working set checked against all points"
+_UNPROVEN = ("not certified: the centre could not be shown to lie in the hull of the "
+             "contacts (weights >= -1e-9, residual <= 1e-9), so the ball may not be the "
+             "smallest")
+
+
+def _notes(certified, notes) -> tuple[str, ...]:
+    return tuple(notes) if certified else (*notes, _UNPROVEN)
+
+
 _ARC_NOTE = ("the points span only {:.1f} degrees of the circle through them: the "
              "circumscribed circle is set by the chord of the arc, not by its curvature")
 
@@ -109,7 +116,7 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
     return circle_result(plane, c, [(i, "outer") for i in support],
                           method="minimum_circumscribed", kind="mcc",
                           algorithm=_ALGORITHM, iterations=passes, certified=certified,
-                          notes=notes)
+                          notes=_notes(certified, notes))
 
 
 def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:
@@ -153,4 +160,4 @@ def _sphere_result(centre, dev, rms, r_in, r_out, support, passes, certified, no
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
         contacts=tuple(Contact(index=int(i), role="outer", deviation=float(dev[i]))
                        for i in support),
-        notes=tuple(notes))
+        notes=_notes(certified, notes))
