@@ -54,10 +54,14 @@ _NAMES = {"mz": "minimum_zone", "mic": "maximum_inscribed", "mcc": "minimum_circ
 class AxisProblem:
     """Scaled points, the reference axis and its chart, the region and the tolerance."""
 
-    def __init__(self, points: np.ndarray, *, reference, feature: str):
+    def __init__(self, points: np.ndarray, *, reference, feature: str, scaled=None):
         self.points = points
-        self.centroid, self.scale, self.q = centre_and_scale(points)
-        s, _ = fast_axes(self.q)
+        # `scaled`: (centroid, scale, q, singular values) when the caller has them.
+        if scaled is None:
+            self.centroid, self.scale, self.q = centre_and_scale(points)
+            s, _ = fast_axes(self.q)
+        else:
+            self.centroid, self.scale, self.q, s = scaled
         if s[1] <= _FLAT * s[0]:
             raise DegenerateGeometryError(
                 f"points are collinear; a {feature} needs points spread around an axis.")
@@ -90,9 +94,23 @@ class AxisProblem:
 
 
 def _lines_terms(prob: AxisProblem):
+    """terms(cells, idx) -> (distances, levers) of points idx from each cell's centre line.
+
+    The branch and bound asks for the distances and then the levers of the same cells;
+    both come from one computation, kept for the next call with the same two arrays
+    (held, so that a new array can never be mistaken for them).
+    """
     z_lo, z_hi = prob.ref.z_lo, prob.ref.z_hi
+    last: list = [None, None, None]
 
     def terms(cells: np.ndarray, idx: np.ndarray):
+        if last[0] is cells and last[1] is idx:
+            return last[2]
+        out = _terms(cells, idx)
+        last[:] = [cells, idx, out]
+        return out
+
+    def _terms(cells: np.ndarray, idx: np.ndarray):
         loc = prob.rows(idx)
         a = np.column_stack([cells[:, 0], cells[:, 1], np.full(cells.shape[0], z_lo)])
         b = np.column_stack([cells[:, 2], cells[:, 3], np.full(cells.shape[0], z_hi)])
@@ -259,12 +277,13 @@ def _cylinder(points: np.ndarray, kind: str, axis_hint, max_offset) -> CylinderF
             "example two or more rings at different heights).")
     ls = cylinder_least_squares(subsample(points), axis_hint=axis_hint)
     region = region_radius(max_offset, ls.radius, "cylinder")
-    prob = AxisProblem(points, reference=(ls.point, ls.axis), feature="cylinder")
+    prob = AxisProblem(points, reference=(ls.point, ls.axis), feature="cylinder",
+                       scaled=(centroid, scale, q, s))
     what = {"mz": "minimum-zone", "mic": "maximum inscribed",
             "mcc": "minimum circumscribed"}[kind]
     sol, certified, note, iters = solve_axis(prob, kind, region / prob.scale, what=what)
     extra = []
-    cover = prob.coverage_deg()
+    cover = prob.coverage_deg() if kind == "mcc" else 360.0
     if kind == "mcc" and cover < 180.0:
         extra.append(f"the points cover only {cover:.1f} degrees around the axis: the "
                      "circumscribed cylinder is set by the chord of the section, not by "
