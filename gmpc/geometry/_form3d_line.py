@@ -64,7 +64,7 @@ def _result(points, centroid, scale, chart, sol, *, certified, notes, iterations
         form_error=2.0 * radius, deviations=r, rms=math.sqrt(float(r @ r) / n),
         covariance=None, parameter_names=("offset_1", "offset_2", "tilt_1", "tilt_2"),
         condition_number=float(cond), iterations=int(iterations),
-        certified=bool(certified), contacts=contacts_of(pairs, r - radius),
+        certified=bool(certified), contacts=contacts_of(pairs, r),
         notes=tuple(notes))
 
 
