@@ -7,14 +7,22 @@ the profile encloses the centre of the circle through it, that is when the algeb
 (Kasa) centre of the points lies in their hull; an arc under 180 degrees does not, and
 gets a DegenerateGeometryError.
 
-Algorithm. The clearance G(c) = min_i |p_i - c| is maximised over the hull exactly
-for a working set W of points, by enumerating its candidates: the circumcentres of
-W's Delaunay triangles that lie in the hull (the nearest-point Voronoi vertices), and
-the best point on each hull edge long enough to matter (a walk through W's Voronoi
-cells along the edge). Since G <= G_W everywhere, the best candidate c is the global
-maximum of G as soon as no point lies inside its circle; otherwise the points inside
-join W and the step repeats. W starts from the points nearest the algebraic centre
-and a spread sample, so it stays small on any profile that goes round.
+Algorithm. The clearance G(c) = min_i |p_i - c| is maximised exactly for a working set
+W of points, by enumerating its candidates, and checked against all points: since
+G <= G_W everywhere, the best candidate c is the global maximum of G as soon as no point
+lies inside its circle; otherwise the points inside join W and the step repeats. W
+starts from the points nearest the algebraic centre and a spread sample, so it stays
+small on any profile that goes round. Two routes differ in the region searched:
+
+* Hull-free (tried first). Every point lies in the disc D about the algebraic centre
+  whose radius is the largest distance from it, so the hull does too. The candidates
+  are W's Voronoi vertices in D (Delaunay circumcentres, or all triples up to 16
+  points), and G_W on the rim of D is bounded on arcs. When the best candidate's
+  contacts surround it (so it lies in the hull) and the rim bound stays below its
+  radius, it is the global optimum, found without building the hull.
+* Over the hull (partial arcs, a centre on the chord of a gap, ties). The candidates
+  are W's Voronoi vertices that lie in the hull and the best point on each hull edge
+  long enough to matter (a walk through W's Voronoi cells along the edge).
 """
 
 from __future__ import annotations
@@ -240,12 +248,133 @@ def _refined_centre(q: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray:
     dn = dist(q, new)
     return new if dn.min() >= d.min() - 4 * tol else c
 
-def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
-    """The largest circle with no point inside, centred in the region the profile bounds."""
-    plane = Plane(points)
-    q, tol = plane.q, plane.tol
+def _surrounds(pts: np.ndarray, c: np.ndarray) -> bool:
+    """Whether c lies strictly inside the convex hull of pts: every angular gap < pi."""
+    if pts.shape[0] < 3:
+        return False
+    ang = np.sort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
+    gaps = np.diff(ang, append=ang[0] + 2.0 * math.pi)
+    return float(gaps.max()) < math.pi - 1e-9
+
+
+def _near(x: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Distance from each row of x to its nearest row of w (a small dense pass)."""
+    dx = x[:, 0, None] - w[None, :, 0]
+    dy = x[:, 1, None] - w[None, :, 1]
+    return np.sqrt((dx * dx + dy * dy).min(axis=1))
+
+
+def _disc_candidates(w: np.ndarray, c0: np.ndarray, rho: float):
+    """(centres, upper bounds of G_W) at W's Voronoi vertices in the disc |x - c0| <= rho.
+
+    Up to 16 points every circumcentre of three is tried (the Voronoi vertices are among
+    them) and G_W is evaluated; above, the Delaunay triangles give the vertices, and the
+    circumradius bounds G_W there from above (it is G_W for an empty circle).
+    """
+    m = w.shape[0]
+    if m <= 16:
+        tri = _triples(m)
+    else:
+        from scipy.spatial import Delaunay, QhullError
+
+        try:
+            tri = Delaunay(w).simplices
+        except QhullError:
+            return None
+    a = w[tri[:, 0]]
+    ba, ca = w[tri[:, 1]] - a, w[tri[:, 2]] - a
+    bx, by, cx, cy = ba[:, 0], ba[:, 1], ca[:, 0], ca[:, 1]
+    den = 2.0 * (bx * cy - by * cx)
+    bb, cc = bx * bx + by * by, cx * cx + cy * cy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ox = (cy * bb - by * cc) / den
+        oy = (bx * cc - cx * bb) / den
+    ex, ey = a[:, 0] + ox - c0[0], a[:, 1] + oy - c0[1]
+    keep = np.flatnonzero((np.abs(den) > 1e-14) & (ex * ex + ey * ey <= rho * rho))
+    cen = np.column_stack([ex[keep] + c0[0], ey[keep] + c0[1]])
+    if m <= 16:
+        return cen, _near(cen, w)
+    return cen, np.hypot(ox[keep], oy[keep])
+
+
+def _rim_bounded(w: np.ndarray, c0: np.ndarray, rho: float, level: float) -> bool:
+    """Whether G_W < level on the whole circle |x - c0| = rho, shown on arcs.
+
+    G_W is 1-Lipschitz, so on an arc it is at most its value at the arc's midpoint
+    plus the chord from that midpoint to an end; arcs whose bound fails are split.
+    """
+    half = math.pi / 64
+    mid = (np.arange(64) + 0.5) * (2.0 * half)
+    for _ in range(4):
+        x = c0 + rho * np.column_stack([np.cos(mid), np.sin(mid)])
+        fail = _near(x, w) + 2.0 * rho * math.sin(0.5 * half) >= level
+        if not fail.any():
+            return True
+        half /= 4.0
+        mid = (mid[fail][:, None] + half * np.array([-3.0, -1.0, 1.0, 3.0])).ravel()
+    return False
+
+
+def _mic_interior(q: np.ndarray, tol: float, start: np.ndarray):
+    """The MIC when it is centred inside the hull, proven without building the hull.
+
+    Every point lies in the disc D about the start whose radius is the largest distance
+    from it, so hull(P) is in D and max over hull(P) of G <= max over D of G_W for any
+    subset W. The largest of W's Voronoi vertices in D, when no point lies inside its
+    circle, its contacts surround it (so it is in the hull) and G_W stays below its
+    radius on the rim of D, is therefore the global MIC. Returns None where any of this
+    fails (a partial arc, a centre on the chord of a gap, a tie): the hull route decides.
+    """
     n = q.shape[0]
-    start = kasa_start(q)
+    r0 = dist(q, start)
+    rho = float(r0.max())
+    if n <= 128:
+        w_idx = np.arange(n)
+    else:
+        w_idx = np.unique(np.concatenate([np.argpartition(r0, 32)[:32],
+                                          np.linspace(0, n - 1, 64).astype(np.intp)]))
+    passes, settled = 0, False
+    while not settled and passes < 40:
+        passes += 1
+        w = q[w_idx]
+        found = _disc_candidates(w, start, rho)
+        if found is None or not found[1].size:
+            return None
+        cen, val = found
+        k = int(np.argmax(val))
+        centre, rho_w = cen[k], float(val[k])
+        d = dist(q, centre)
+        inside = np.flatnonzero(d < rho_w - tol)
+        settled = not inside.size
+        if settled:
+            continue
+        if inside.size > 32:
+            inside = inside[np.argpartition(d[inside], 32)[:32]]
+        grown = np.union1d(w_idx, inside)
+        if grown.size == w_idx.size:  # a W point inside: the triangulation is off
+            return None
+        w_idx = grown
+    if not settled:
+        return None
+    close = cen[val >= rho_w - 8 * tol]
+    if (np.linalg.norm(close - centre, axis=1) > 1e3 * tol).any():
+        return None
+    if not _rim_bounded(w, start, rho, rho_w - 8 * tol):
+        return None
+    refined = _refined_centre(q, centre, tol)
+    for c in (refined, centre) if refined is not centre else (centre,):
+        dc = d if c is centre else dist(q, c)
+        contacts = np.flatnonzero(dc <= float(dc.min()) + 4 * tol)
+        # Surrounded by its contacts, c lies in the hull; surrounding the start too, the
+        # profile encloses the centre as the definition asks (the hull route agrees).
+        if _surrounds(q[contacts], c) and _surrounds(q[contacts], start):
+            return c, dc, contacts, passes
+    return None
+
+
+def _mic_in_hull(q: np.ndarray, tol: float, start: np.ndarray):
+    """The MIC over the convex hull, built exactly: partial arcs and centres on a chord."""
+    n = q.shape[0]
     hull = _Hull(q, start)
     if not hull.contains(start[None, :])[0]:
         d = q - start
@@ -300,8 +429,23 @@ def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
         notes.append("the circle is centred on the boundary of the region the points "
                      "bound (the chord across a gap in the profile): it is the largest "
                      "one centred in that region")
+    return centre, d, contacts, passes, certified, notes
+
+
+def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
+    """The largest circle with no point inside, centred in the region the profile bounds."""
+    plane = Plane(points)
+    q, tol = plane.q, plane.tol
+    start = kasa_start(q)
+    found = _mic_interior(q, tol, start)
+    if found is not None:
+        (centre, d, contacts, passes), certified, notes = found, True, []
+        algorithm = ("largest empty circle in a disc holding the points, on a working set "
+                     "checked against all points")
+    else:
+        centre, d, contacts, passes, certified, notes = _mic_in_hull(q, tol, start)
+        algorithm = ("largest empty circle in the hull, on a working set checked against "
+                     "all points")
     return circle_result(plane, centre, [(int(i), "inner") for i in contacts],
-                         method="maximum_inscribed", kind="mic",
-                         algorithm="largest empty circle in the hull, on a working set "
-                                   "checked against all points", iterations=passes,
-                         certified=certified, notes=notes, dist=d)
+                         method="maximum_inscribed", kind="mic", algorithm=algorithm,
+                         iterations=passes, certified=certified, notes=notes, dist=d)

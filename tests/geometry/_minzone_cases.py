@@ -11,7 +11,8 @@ best, independently of the library's algorithms:
 * minimum circumscribed circle or sphere: the centre of the smallest ball through 2, 3
   (or 4) points that contains every point;
 * maximum inscribed circle: a circumcentre of three points inside the hull with no point
-  strictly inside the circle.
+  strictly inside the circle (brute_mic), or also a point of a hull edge where it crosses
+  the bisector of two points or an end of the edge (brute_mic_closed).
 """
 
 from __future__ import annotations
@@ -130,6 +131,36 @@ def brute_mic(p: np.ndarray) -> float:
     inside = Delaunay(p).find_simplex(c) >= 0  # in the convex hull
     r = _radii(p, c[inside])
     return float(r.min(axis=1).max())
+
+
+def brute_mic_closed(pts):
+    """The best interior centre (as brute_mic) or centre on a hull edge, by enumeration.
+
+    Along an edge the clearance is largest at an end or where the edge crosses the
+    bisector of two points; every such crossing is tried.
+    """
+    from scipy.spatial import ConvexHull, Delaunay
+
+    triples = np.array(list(itertools.combinations(range(pts.shape[0]), 3)))
+    c = _circumcentres(pts, triples)
+    c = c[Delaunay(pts).find_simplex(c) >= 0]  # those in the convex hull
+    best = float(_radii(pts, c).min(axis=1).max()) if c.shape[0] else 0.0
+    v = pts[ConvexHull(pts).vertices]
+    pairs = np.array(list(itertools.combinations(range(pts.shape[0]), 2)))
+    pi, pj = pts[pairs[:, 0]], pts[pairs[:, 1]]
+    for a, b in zip(v, np.roll(v, -1, axis=0), strict=True):
+        e = b - a
+        # |a + t e - p_i|^2 = |a + t e - p_j|^2 is linear in t.
+        num = (np.einsum("ij,ij->i", pj, pj) - np.einsum("ij,ij->i", pi, pi)
+               - 2 * (pj - pi) @ a)
+        den = 2 * (pj - pi) @ e
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = num / den
+        t = np.concatenate([t[np.isfinite(t) & (t >= 0) & (t <= 1)], [0.0, 1.0]])
+        x = a + t[:, None] * e
+        d = np.linalg.norm(x[:, None, :] - pts[None, :, :], axis=2).min(axis=1)
+        best = max(best, float(d.max()))
+    return best
 
 
 # --- constructions with a known optimum -------------------------------------------

@@ -20,6 +20,7 @@ from gmpc.errors import DegenerateGeometryError, InvalidInputError
 from ._minzone_cases import (
     brute_mcc,
     brute_mic,
+    brute_mic_closed,
     brute_roundness,
     nist_circles,
     rel,
@@ -318,35 +319,6 @@ def test_mic_centred_on_the_chord_of_a_gap(rng):
             assert fit.certified
             return
     pytest.fail("no noisy arc of 186 degrees had its inscribed circle on the chord")
-
-
-def brute_mic_closed(pts):
-    """The interior best (brute_mic) or the best centre on a hull edge, by enumeration.
-
-    Along an edge the clearance is largest at an end or where the edge crosses the
-    bisector of two points; every such crossing is tried.
-    """
-    import itertools
-
-    from scipy.spatial import ConvexHull
-
-    best = brute_mic(pts)
-    v = pts[ConvexHull(pts).vertices]
-    pairs = np.array(list(itertools.combinations(range(pts.shape[0]), 2)))
-    pi, pj = pts[pairs[:, 0]], pts[pairs[:, 1]]
-    for a, b in zip(v, np.roll(v, -1, axis=0), strict=True):
-        e = b - a
-        # |a + t e - p_i|^2 = |a + t e - p_j|^2 is linear in t.
-        num = (np.einsum("ij,ij->i", pj, pj) - np.einsum("ij,ij->i", pi, pi)
-               - 2 * (pj - pi) @ a)
-        den = 2 * (pj - pi) @ e
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = num / den
-        t = np.concatenate([t[np.isfinite(t) & (t >= 0) & (t <= 1)], [0.0, 1.0]])
-        x = a + t[:, None] * e
-        d = np.linalg.norm(x[:, None, :] - pts[None, :, :], axis=2).min(axis=1)
-        best = max(best, float(d.max()))
-    return best
 
 
 @pytest.mark.parametrize("seed", range(15))
