@@ -224,7 +224,8 @@ def _candidates(q: np.ndarray, w_idx: np.ndarray, hull: _Hull, floor: float):
         return np.empty((0, 2)), np.empty(0)
     return np.vstack(centres), np.concatenate(values)
 
-def _refined_centre(q: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray:
+def _refined_centre(q: np.ndarray, c: np.ndarray, tol: float,
+                    band: float | None = None) -> np.ndarray:
     """The circumcentre of three well-spread contacts, when they surround c.
 
     On noise-free circles every point is a contact to rounding and the Delaunay
@@ -232,7 +233,7 @@ def _refined_centre(q: np.ndarray, c: np.ndarray, tol: float) -> np.ndarray:
     about 120 degrees apart fix the same centre to the float64 limit.
     """
     d = dist(q, c)
-    near = np.flatnonzero(d <= d.min() + 1e3 * tol)
+    near = np.flatnonzero(d <= d.min() + (1e3 * tol if band is None else band))
     if near.size < 4:
         return c
     ang = np.arctan2(q[near, 1] - c[1], q[near, 0] - c[0])
@@ -265,11 +266,11 @@ def _near(x: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 
 def _disc_candidates(w: np.ndarray, c0: np.ndarray, rho: float):
-    """(centres, upper bounds of G_W) at W's Voronoi vertices in the disc |x - c0| <= rho.
+    """(centres, G_W there) of W's Voronoi vertices in the disc |x - c0| <= rho.
 
     Up to 16 points every circumcentre of three is tried (the Voronoi vertices are among
-    them) and G_W is evaluated; above, the Delaunay triangles give the vertices, and the
-    circumradius bounds G_W there from above (it is G_W for an empty circle).
+    them); above, the Delaunay triangles give the vertices. G_W is evaluated at each, not
+    taken as the circumradius: a sliver's circumcentre loses digits.
     """
     m = w.shape[0]
     if m <= 16:
@@ -292,9 +293,7 @@ def _disc_candidates(w: np.ndarray, c0: np.ndarray, rho: float):
     ex, ey = a[:, 0] + ox - c0[0], a[:, 1] + oy - c0[1]
     keep = np.flatnonzero((np.abs(den) > 1e-14) & (ex * ex + ey * ey <= rho * rho))
     cen = np.column_stack([ex[keep] + c0[0], ey[keep] + c0[1]])
-    if m <= 16:
-        return cen, _near(cen, w)
-    return cen, np.hypot(ox[keep], oy[keep])
+    return cen, _near(cen, w)
 
 
 def _rim_bounded(w: np.ndarray, c0: np.ndarray, rho: float, level: float) -> bool:
@@ -343,6 +342,13 @@ def _mic_interior(q: np.ndarray, tol: float, start: np.ndarray):
         cen, val = found
         k = int(np.argmax(val))
         centre, rho_w = cen[k], float(val[k])
+        # Near-cocircular W (a noise-free circle): three spread contacts fix the centre
+        # to the float64 limit where the winning sliver's circumcentre is off by 1e-9.
+        better = _refined_centre(w, centre, tol, band=max(1e3 * tol, 1e-6 * rho_w))
+        if better is not centre:
+            rho_b = float(_near(better[None, :], w)[0])
+            if rho_b >= rho_w:
+                centre, rho_w = better, rho_b
         d = dist(q, centre)
         inside = np.flatnonzero(d < rho_w - tol)
         settled = not inside.size

@@ -1,6 +1,7 @@
 """Circle evaluators on several profile kinds, MIC and MCC speed, and small calls.
 
-Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_circles.py``. BLAS and engeom's
+Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_circles.py`` (add ``mic`` for the
+maximum-inscribed table alone, which has its own section of docs/benchmarks.md). BLAS and engeom's
 rayon pool are pinned to one thread (a shared machine makes threads wait; one core on
 each side is the fair comparison). Every row is measured side by side with its
 baseline in the same run, and every timed gmpc call is checked for the work it did
@@ -99,17 +100,23 @@ def kinds_table(rng) -> list[list[str]]:
 
 
 def mic_lp(pts) -> float:
-    """One linearised maximum-inscribed LP at the algebraic centre (seconds via t_ms)."""
+    """One linearised maximum-inscribed LP at the algebraic centre: its radius t."""
     import scipy.sparse as sp
     from scipy.optimize import linprog
 
     g, r = kasa_linearised(pts)
     n = r.size
-    # maximise t s.t. r_i - u_i . e >= t  <=>  -u_i . e... written as A x <= b.
+    # maximise t s.t. r_i - u_i . e >= t (e: the centre's offset), as A x <= b.
     a = sp.csr_matrix(np.column_stack([g[:, 1:], np.ones(n)]))
     res = linprog([0.0, 0.0, -1.0], A_ub=a, b_ub=r, bounds=[(None, None)] * 3,
                   method="highs-ipm")
     return float(res.x[-1])
+
+
+# The LP linearises r_i about the algebraic centre, off by |e|^2 / (2 r) for a centre
+# offset e: under 1e-9 mm for the micrometre offsets here, so the radii must agree to
+# MIC_LP_TOL (mm) when both did their work.
+MIC_LP_TOL = 1e-6
 
 
 def mic_table(rng) -> list[list[str]]:
@@ -117,20 +124,50 @@ def mic_table(rng) -> list[list[str]]:
     for n in (8, 30, 1000, 100_000, 1_000_000):
         pts = profile(KINDS[0], n, rng)
         fit = gmpc.fit_circle(pts, method="maximum_inscribed")
-        assert fit.certified, fit.notes
-        rep = 5 if n <= 1e5 else 3
-        t = t_ms(lambda pts=pts: gmpc.fit_circle(pts, method="maximum_inscribed"), repeat=rep)
-        t_mz = t_ms(lambda pts=pts: gmpc.fit_circle(pts, method="minimum_zone"), repeat=rep)
-        t_lp = (t_ms(lambda pts=pts: mic_lp(pts), repeat=3, min_time=0) if n >= 100_000
-                else math.nan)
+        mz = gmpc.fit_circle(pts, method="minimum_zone")
+        r_lp = mic_lp(pts)
+        assert fit.certified and mz.certified, (fit.notes, mz.notes)
+        assert abs(fit.radius - r_lp) <= MIC_LP_TOL, (n, fit.radius, r_lp)
+        calls = [lambda pts=pts: gmpc.fit_circle(pts, method="maximum_inscribed"),
+                 lambda pts=pts: gmpc.fit_circle(pts, method="minimum_zone")]
+        if n >= 100_000:
+            # The LP takes seconds: few samples, each still alternating with ours.
+            calls.append(lambda pts=pts: mic_lp(pts))
+            times = paired_medians(calls, samples=5 if n <= 100_000 else 3, min_time=0,
+                                   warmup=0)
+        else:
+            times = paired_medians(calls)
+        t, t_mz = 1e3 * times[0], 1e3 * times[1]
+        t_lp = 1e3 * times[2] if n >= 100_000 else math.nan
         met = [t < 2.0] if n <= 1000 else [t_lp / t >= 50]
         if n >= 1_000_000:
             met.append(t <= 2 * t_mz)
         rows.append([f"{n:.0e}" if n > 1000 else str(n), f"{t:.2f}", f"{t_mz:.2f}",
                      f"{t / t_mz:.2f}", "-" if math.isnan(t_lp) else f"{t_lp:.0f}",
-                     "-" if math.isnan(t_lp) else f"{t_lp / t:.0f}x", _met(all(met))])
+                     "-" if math.isnan(t_lp) else f"{t_lp / t:.0f}x",
+                     f"{abs(fit.radius - r_lp):.0e}", _met(all(met))])
         print(rows[-1], flush=True)
     return rows
+
+
+def mic_section(rows, load: float) -> str:
+    return f"""## Maximum inscribed circle (`bench_circles.py mic`)
+
+One run on {machine_line()}, BLAS pinned to one thread, load average {load:.1f} at the
+start (other jobs shared the machine). A lobed bore of r = 40 mm (3 and 7 lobes, 1 um
+noise). Medians of samples that alternate gmpc's MIC, gmpc's minimum-zone roundness and
+(from 1e5) the LP, so each ratio is measured side by side: 41 samples up to n = 1000, 5
+at 1e5 and 3 at 1e6. Every MIC and MZ result was certified (proven global), and the MIC
+radius matched the LP's to {MIC_LP_TOL:g} mm (the column "MIC - LP" gives the
+difference).
+
+LP: one linearised one-sided LP (HiGHS `highs-ipm`), a lower bound on the iterated LP
+route. Goals: under 2 ms up to n = 1000; 50x the LP at 1e5 and above; at 1e6 no slower
+than twice minimum-zone roundness.
+
+{markdown_table(["n", "gmpc MIC (ms)", "gmpc MZ roundness (ms)", "MIC / MZ", "LP (ms)",
+                 "LP / MIC", "MIC - LP (mm)", "goal met"], rows)}
+"""
 
 
 def mcc_table(rng) -> list[list[str]]:
@@ -198,11 +235,16 @@ def small_table(rng) -> list[list[str]]:
 
 def main() -> None:
     load = os.getloadavg()[0]
+    if sys.argv[1:] == ["mic"]:
+        # The MIC table alone, from its own generator.
+        write_section("circles-mic", mic_section(mic_table(np.random.default_rng(2026121)),
+                                                 load))
+        return
     rng = np.random.default_rng(20261216)
     kinds = kinds_table(rng)
     small = small_table(rng)
     mcc = mcc_table(rng)
-    mic = mic_table(rng)
+    mic = mic_table(np.random.default_rng(2026121))
     body = f"""## Circle evaluators: profile kinds, MIC, MCC, small calls (`bench_circles.py`)
 
 One run on {machine_line()}, BLAS and engeom pinned to one thread, load average {load:.1f} at the
@@ -228,18 +270,10 @@ Goal: no slower than twice engeom at every n.
 
 {markdown_table(["n", "gmpc circle (ms)", "engeom circle (ms)", "gmpc / engeom", "met",
                  "gmpc sphere (ms)", "engeom sphere (ms)", "gmpc / engeom", "met"], mcc)}
-
-### Maximum inscribed circle (lobed profile)
-
-LP: one linearised one-sided LP (HiGHS `highs-ipm`), a lower bound on the iterated LP
-route. Goals: under 2 ms up to n = 1000; 50x the LP at 1e5 and above; at 1e6 no slower
-than twice minimum-zone roundness.
-
-{markdown_table(["n", "gmpc MIC (ms)", "gmpc MZ roundness (ms)", "MIC / MZ", "LP (ms)",
-                 "LP / MIC", "goal met"], mic)}
 """
     print(body)
     write_section("minzone-kinds", body)
+    write_section("circles-mic", mic_section(mic, load))
 
 
 if __name__ == "__main__":

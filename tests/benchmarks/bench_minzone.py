@@ -37,6 +37,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 import gmpc  # noqa: E402
+from tests.benchmarks._paired import paired_medians  # noqa: E402
 from tests.benchmarks._report import (  # noqa: E402
     machine_line,
     markdown_table,
@@ -59,16 +60,33 @@ def timed(func, slow: float = 1.0) -> float:
     return median_time(func, repeat=5, min_time=0.05, warmup=0)
 
 
-def lp_time(g: np.ndarray, f: np.ndarray) -> float:
-    """The faster of HiGHS's default and its interior-point method on the compact LP.
+def paired(funcs, slow: float = 1.0) -> list[float]:
+    """Seconds per call of each function, the fast ones sampled alternately.
 
-    At 1e6 points only the interior-point method runs: the default (dual simplex) did
-    not finish in 10 minutes there.
+    Each function runs once first (a warm-up, and its time). One that took longer than
+    `slow` s keeps that single time; the others get `paired_medians` (11 samples,
+    alternating), so a burst of load hits them alike and their ratio holds.
     """
-    ipm = timed(lambda: compact_lp(g, f, "highs-ipm"))
-    if g.shape[0] > 100_000:
-        return ipm
-    return min(ipm, timed(lambda: compact_lp(g, f, "highs")))
+    once = []
+    for func in funcs:
+        t0 = time.perf_counter()
+        func()
+        once.append(time.perf_counter() - t0)
+    fast = [i for i, t in enumerate(once) if t <= slow]
+    for i, t in zip(fast, paired_medians([funcs[i] for i in fast], samples=11,
+                                          min_time=0.05, warmup=0), strict=True):
+        once[i] = t
+    return once
+
+
+def lp_calls(g: np.ndarray, f: np.ndarray) -> list:
+    """The compact LP with HiGHS's default and its interior-point method (at 1e6 the
+    interior-point method alone: the default, dual simplex, did not finish in 10 minutes
+    there). The row reports the faster."""
+    calls = [lambda: compact_lp(g, f, "highs-ipm")]
+    if g.shape[0] <= 100_000:
+        calls.append(lambda: compact_lp(g, f, "highs"))
+    return calls
 
 
 def compact_lp(g: np.ndarray, f: np.ndarray, method: str = "highs") -> float:
@@ -127,20 +145,23 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
 
     # Roundness.
     fit = gmpc.fit_circle(ring, method="minimum_zone")
-    t_def = timed(lambda: gmpc.fit_circle(ring, method="minimum_zone"))
     g, f = kasa_linearised(ring)
-    t_lp = lp_time(g, f)
-    t_seed = None
+    calls = [lambda: gmpc.fit_circle(ring, method="minimum_zone"), *lp_calls(g, f)]
     if n <= SEED_LP_MAX:
         from gmpc.geometry._minzone_lp import solve_seed_lp
 
-        t_seed = timed(lambda: solve_seed_lp(g, f))
-    t_vor = None
+        calls.append(lambda: solve_seed_lp(g, f))
     if n <= VORONOI_MAX:
         vor = gmpc.fit_circle(ring, method="minimum_zone", algorithm="voronoi")
         worst = max(worst, abs(vor.form_error - fit.form_error) / fit.form_error)
-        t_vor = timed(lambda: gmpc.fit_circle(ring, method="minimum_zone",
-                                              algorithm="voronoi"))
+        calls.append(lambda: gmpc.fit_circle(ring, method="minimum_zone",
+                                             algorithm="voronoi"))
+    times = paired(calls)
+    n_lp = len(lp_calls(g, f))
+    t_def, t_lp = times[0], min(times[1:1 + n_lp])
+    rest = times[1 + n_lp:]
+    t_seed = rest.pop(0) if n <= SEED_LP_MAX else None
+    t_vor = rest.pop(0) if n <= VORONOI_MAX else None
     assert fit.certified
     rows.append(["roundness", f"{n:.0e}", ms(t_def), ms(t_lp), f"{t_lp / t_def:.0f}x",
                  ms(t_seed), "Voronoi " + ms(t_vor),
@@ -149,20 +170,21 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
 
     # Straightness.
     fit = gmpc.fit_line(line_pts, method="minimum_zone")
-    t_def = timed(lambda: gmpc.fit_line(line_pts, method="minimum_zone"))
     g = np.column_stack([np.ones(n), x])
-    t_lp = lp_time(g, z)
-    t_seed = None
-    if n <= SEED_LP_MAX:
-        t_seed = timed(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(z, step=step)))
     hull = gmpc.fit_line(line_pts, method="minimum_zone", algorithm="hull")
     cal = gmpc.fit_line(line_pts, method="minimum_zone", algorithm="rotating_calipers")
     for other in (hull, cal):
         worst = max(worst, abs(other.form_error - fit.form_error) / fit.form_error)
-    t_hull = timed(lambda: gmpc.fit_line(line_pts, method="minimum_zone",
-                                         algorithm="hull"))
-    t_cal = timed(lambda: gmpc.fit_line(line_pts, method="minimum_zone",
-                                        algorithm="rotating_calipers"))
+    calls = [lambda: gmpc.fit_line(line_pts, method="minimum_zone"),
+             lambda: gmpc.fit_line(line_pts, method="minimum_zone", algorithm="hull"),
+             lambda: gmpc.fit_line(line_pts, method="minimum_zone",
+                                   algorithm="rotating_calipers"), *lp_calls(g, z)]
+    if n <= SEED_LP_MAX:
+        calls.append(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(z, step=step)))
+    times = paired(calls)
+    t_def, t_hull, t_cal = times[:3]
+    t_lp = min(times[3:3 + len(lp_calls(g, z))])
+    t_seed = times[-1] if n <= SEED_LP_MAX else None
     assert fit.certified
     rows.append(["straightness", f"{n:.0e}", ms(t_def), ms(t_lp),
                  f"{t_lp / t_def:.0f}x", ms(t_seed),
@@ -172,12 +194,16 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
 
     # Flatness.
     fit = gmpc.fit_plane(plate, method="minimum_zone")
-    t_def = timed(lambda: gmpc.fit_plane(plate, method="minimum_zone"))
     g = np.column_stack([np.ones(plate.shape[0]), plate[:, :2]])
-    t_lp = lp_time(g, plate[:, 2])
-    t_seed = None
+    calls = [lambda: gmpc.fit_plane(plate, method="minimum_zone"),
+             *lp_calls(g, plate[:, 2])]
     if n <= SEED_LP_MAX:
-        t_seed = timed(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(grid, step=b)))
+        calls.append(lambda: gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(grid, step=b)))
+    times = paired(calls)
+    t_def = times[0]
+    t_lp = min(times[1:1 + len(lp_calls(g, plate[:, 2]))])
+    t_seed = times[-1] if n <= SEED_LP_MAX else None
+    if n <= SEED_LP_MAX:
         lp = gmpc.solve_chebyshev_lp(gmpc.chebyshev_lp(grid, step=b))
         worst = max(worst, abs(lp.orthogonal_form_error - fit.form_error)
                     / fit.form_error)
@@ -206,9 +232,10 @@ def main() -> None:
 Exact minimum-zone roundness, straightness and flatness (`method="minimum_zone"`,
 default `algorithm="exchange"`) against the linear programme and the seeds' algorithms,
 in one run on {machine_line()}, BLAS pinned to one thread, load average {load:.1f} at
-the start. Times are medians of 5 calls
-(single calls for those over 1 s); the machine is shared with other jobs, so read the
-ratios rather than the absolute times.
+the start. Times are medians of 11 samples that alternate the calls of a row
+(`paired_medians`), so a burst of load hits them alike; calls over 1 s are timed
+once. The machine is shared with other jobs, so read the ratios rather than the
+absolute times.
 
 - *LP, HiGHS*: `scipy.optimize.linprog` on the compact Chebyshev LP (theta, h), the fastest
   LP route: the faster of HiGHS's default and `highs-ipm` (at 1e6 `highs-ipm` alone; the
