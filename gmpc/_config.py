@@ -28,14 +28,34 @@ from .errors import ConfigError
 __all__ = ["Table", "MISSING", "ordinal"]
 
 
-def load_toml(path: Path) -> dict:
-    """Parse a TOML file, turning every failure into a ConfigError that names it."""
+# gmpc's two kinds of TOML file, each told by the key only it has, so that a file given
+# to the wrong command gets pointed at the right one instead of failing on its first key.
+_KINDS = {
+    "design": ("inspect", "a plan-inspection design file", "gmpc plan-inspection",
+               "docs/design-file.md"),
+    "gdt": ("callouts", "a GD&T callout file", "gmpc gdt", "docs/gdt.md"),
+}
+
+
+def load_toml(path: Path, *, kind: str | None = None) -> dict:
+    """Parse a TOML file, turning every failure into a ConfigError that names it.
+
+    With `kind` (``"design"`` or ``"gdt"``), a file of the other kind is refused with a
+    message that names the command it is for.
+    """
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"is not valid TOML ({exc}).", path=str(path)) from None
     except UnicodeDecodeError:
         raise ConfigError("is not UTF-8 text.", path=str(path)) from None
+    if kind is not None and _KINDS[kind][0] not in data:
+        for other, (key, what, command, doc) in _KINDS.items():
+            if other != kind and key in data:
+                raise ConfigError(
+                    f"is {what} (it has [[{key}]]), not {_KINDS[kind][1]}: run "
+                    f"`{command} {path}` instead (see {doc}).", path=str(path))
+    return data
 
 
 class _Missing:

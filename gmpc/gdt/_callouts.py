@@ -324,7 +324,7 @@ def evaluate_callouts(path: str | Path) -> CalloutReport:
     p = Path(path)
     if not p.is_file():
         raise ConfigError("no such file.", path=str(p))
-    top = Table(load_toml(p), path=str(p), key="", rng=np.random.default_rng(0))
+    top = Table(load_toml(p, kind="gdt"), path=str(p), key="", rng=np.random.default_rng(0))
     units = top.string("units", default="mm")
     description = top.string("description", default="")
     base = p.parent

@@ -56,7 +56,7 @@ def read_design(path: str | Path) -> Design:
     p = Path(path)
     if not p.is_file():
         raise ConfigError("no such design file.", path=str(path))
-    data = load_toml(p)
+    data = load_toml(p, kind="design")
     return design_from_dict(data, path=p)
 
 
