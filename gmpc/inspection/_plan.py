@@ -207,6 +207,13 @@ def plan_inspection(design: Design, *, runs: int | None = None,
         if spec is not None and p["p"] is not None:
             escape = design.defect_rate * spec.share * (1.0 - p["p"]) * (1.0 - rates["r0"])
         notes = list(p["notes"])
+        pos = f.geometry.get("callouts", {}).get("position")
+        if pos is not None and pos.get("modifier"):
+            # The printed limit is the drawing's tolerance; the value judged against it
+            # is net of the bonus, which a reader of the plan would otherwise miss.
+            notes.append(f"position at {pos['modifier']}: the value judged is the "
+                         "position zone less the bonus the feature's size earns, so its "
+                         "limit is the drawing's tolerance.")
         target = target_probability(design)
         if p["p"] is not None and p["p"] < target - 1e-9:
             notes.append(f"P = {p['p']:.4g} falls short of the target {target:.4g}.")
