@@ -106,10 +106,11 @@ def _check_limacon_premise(theta: np.ndarray, r: np.ndarray, centre: np.ndarray)
             return ", ".join(f"{0.0 if abs(x) < 1e-12 * radius else x:.6g}" for x in v)
 
         warnings.warn(
-            f"the limacon formula assumes radii at equal angles about an origin near the "
-            f"circle's centre, and these points are not so (its centre ({show(centre)}) "
-            f"against ({show(fitted)}) on their actual angles), so its result is "
-            "meaningless here: use least squares.", UnreliableResultWarning, stacklevel=5)
+            f"the limacon result is meaningless here: it puts the centre at "
+            f"({show(centre)}), but fitted on the points' actual angles the limacon puts "
+            f"it at ({show(fitted)}), because the formula assumes radii at equal angles "
+            "about an origin near the circle's centre; use least squares.",
+            UnreliableResultWarning, stacklevel=5)
 
 
 def circle_limacon(points: np.ndarray, *, radii=None) -> CircleFit:

@@ -175,8 +175,8 @@ def test_help_lists_methods_and_algorithms():
 def test_limacon_on_off_origin_data_warns_loudly(circle):
     r = run("fit", "circle", circle, "-m", "limacon")
     assert r.exit_code == 0
-    assert r.stderr.startswith("Warning: the limacon formula assumes radii at equal angles")
-    assert "meaningless" in r.stderr
+    assert r.stderr.startswith("Warning: the limacon result is meaningless here: it puts "
+                               "the centre")
 
 
 @pytest.mark.parametrize(("feature", "text", "message"), [

@@ -67,7 +67,7 @@ def test_limacon_fails_without_equal_spacing():
         th = np.radians(np.linspace(0, 360, n))
         pts = radius * np.column_stack([np.cos(th), np.sin(th)])
         # the premise fails, and gmpc says so (issue 15, section 4)
-        with pytest.warns(UnreliableResultWarning, match="its result is meaningless"):
+        with pytest.warns(UnreliableResultWarning, match="the limacon result is meaningless here"):
             fit = gmpc.fit_circle(pts, method="limacon")
         assert fit.center[0] == pytest.approx(2 * radius / n, rel=1e-12)
         assert abs(gmpc.fit_circle(pts).center).max() < 1e-14
@@ -78,7 +78,8 @@ def test_limacon_warns_on_points_spread_about_an_off_origin_centre():
     # form returns twice the centre, (200, 100); gmpc warns that this is meaningless.
     th = 2 * np.pi * np.arange(36) / 36
     pts = np.column_stack([100 + 10 * np.cos(th), 50 + 10 * np.sin(th)])
-    with pytest.warns(UnreliableResultWarning, match=r"its centre \(200, 100\)"):
+    with pytest.warns(UnreliableResultWarning,
+                      match=r"puts the centre at \(200, 100\), but fitted on the points"):
         fit = gmpc.fit_circle(pts, method="limacon")
     np.testing.assert_allclose(fit.center, [200, 100], rtol=1e-13)
     # the same points about the origin satisfy the premise: no warning (filterwarnings
