@@ -148,7 +148,11 @@ def format_fit(feature: str, fit, *, unit: str | None = None, floor: float = 0.0
             parts.append(f"{k} " + (length(v, unit, ".3g") if u == "" else
                                     length(v, u, ".3g")))
         row("std. uncertainty", ", ".join(parts))
-    row("condition", f"{fit.condition_number:.3g}")
+    cond = fit.condition_number
+    # inf is a true first-order answer (fewer contacts than parameters, as for points
+    # in one plane), not a failure: say so rather than print a bare "inf".
+    row("condition", f"{cond:.3g}" if math.isfinite(cond) else
+        "inf (the contacts fix some parameters only to second order)")
     certified = "yes" if fit.certified else "no"
     row("certified", certified + ("" if not fit.contacts else
                                   f" ({len(fit.contacts)} contacts)"))

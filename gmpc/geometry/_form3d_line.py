@@ -51,9 +51,13 @@ def _result(points, centroid, scale, chart, sol, *, certified, notes, iterations
     foot = o - float(o @ direction) * direction
     pairs = roles(sol, tol)
     idx = np.array([i for i, _ in pairs], dtype=int)
-    if idx.size:
+    if idx.size >= 5:
         _, g = chart.grads(idx)
         cond = column_condition(np.column_stack([g, -np.ones(idx.size)]))
+    elif idx.size:
+        # Fewer contacts than the 4 axis parameters and the radius (points in one
+        # plane): rank deficient by construction, where rounding would print 1e8 or inf.
+        cond = math.inf
     else:
         cond = 1.0
     return LineFit(

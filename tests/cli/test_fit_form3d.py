@@ -9,12 +9,14 @@ points at it (tests/qif/_schema.py).
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 from lxml import etree
 
+import gmpc
 from gmpc.cli import cli
 
 from ..geometry._form3d_cases import (
@@ -135,3 +137,26 @@ def test_cylinder_plot_and_max_offset(tmp_path):
     assert res.exit_code == 1 and "--max-offset" in res.output
     res = run("fit", "cylinder", path, "-m", "minimum-zone", "--max-offset", 1e-9)
     assert res.exit_code == 1 and "more than --max-offset=1e-09" in res.output
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_line_in_one_plane_reports_an_exact_inf_condition(tmp_path, seed):
+    # Points in the plane z = 0: the zone's 3 contacts fix the in-plane offset, tilt and
+    # radius; the out-of-plane offset and tilt change the zone only to second order, so
+    # the 5-column contact Jacobian has rank 3. Rounding used to print 1e8 or inf by seed.
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 100.0, 50)
+    pts = np.column_stack([t, 0.01 * rng.standard_normal(50), np.zeros(50)])
+    fit = gmpc.fit_line(pts, method="minimum_zone")
+    assert len(fit.contacts) < 5 and fit.condition_number == math.inf
+    res = CliRunner().invoke(cli, ["fit", "line", str(_write(tmp_path / "l.csv", pts)),
+                                   "-m", "minimum-zone"])
+    assert res.exit_code == 0, res.output
+    assert "condition         inf (the contacts fix some parameters only to second order)" \
+        in res.stdout
+
+
+def test_line_in_space_keeps_a_finite_condition_off_one_plane():
+    pts, _, _ = constructed_line(np.random.default_rng(3))
+    fit = gmpc.fit_line(pts, method="minimum_zone")
+    assert len(fit.contacts) >= 5 and math.isfinite(fit.condition_number)
