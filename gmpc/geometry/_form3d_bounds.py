@@ -64,19 +64,27 @@ def centre_terms(q: np.ndarray, centre: np.ndarray):
     return r, np.nan_to_num(g)
 
 
-def gamma(r: np.ndarray, c: np.ndarray, nu: float) -> np.ndarray:
-    """Upper Taylor remainder; inf where the point may lie on the moved feature."""
+def gamma(r: np.ndarray, c: np.ndarray, nu) -> np.ndarray:
+    """Upper Taylor remainder; inf where the point may lie on the moved feature.
+
+    `nu` is a float or an array that broadcasts with `r` and `c` (e.g. ``r[:, None]``
+    against a row of radii).
+    """
     cn = c * nu
-    out = np.full(r.shape, np.inf)
+    r = np.broadcast_to(r, cn.shape)
+    out = np.full(cn.shape, np.inf)
     ok = r > cn
     out[ok] = cn[ok] ** 2 / (2.0 * (r[ok] - cn[ok]))
     return out
 
 
-def beta(r: np.ndarray, c: np.ndarray, nu: float, length: float | None) -> np.ndarray:
-    """Lower Taylor remainder of the axis distances (0 for a centre: `length` None)."""
+def beta(r: np.ndarray, c: np.ndarray, nu, length: float | None) -> np.ndarray:
+    """Lower Taylor remainder of the axis distances (0 for a centre: `length` None).
+
+    `nu` broadcasts as in :func:`gamma`.
+    """
     if length is None:
-        return np.zeros(r.shape)
+        return np.zeros(np.broadcast_shapes(np.shape(r), np.shape(c), np.shape(nu)))
     gm = gamma(r, c, nu)
     a = r + c * nu
     big_b = 4.0 * nu * nu * a / length ** 2

@@ -75,16 +75,17 @@ def _shell(kind: str, out, inn, *, kappa: float, tol: float, length: float | Non
     offset = 2.0 * tol + (float(out[2].max()) if use_o else 0.0) + (
         float(inn[2].max()) if use_i else 0.0)
 
-    def margin(nu: float) -> float:
+    def margins(nu: np.ndarray) -> np.ndarray:
+        # One row of radii at a time: the same elementwise arithmetic as one radius.
         m = kappa * nu - offset
         if use_o:
-            m -= float(np.max(beta(out[0], out[1], nu, length)))
+            m = m - beta(out[0][:, None], out[1][:, None], nu[None, :], length).max(axis=0)
         if use_i:
-            m -= float(np.max(gamma(inn[0], inn[1], nu)))
-        return m if math.isfinite(m) else -math.inf
+            m = m - gamma(inn[0][:, None], inn[1][:, None], nu[None, :]).max(axis=0)
+        return np.where(np.isfinite(m), m, -np.inf)
 
     grid = nu_max * np.logspace(-14, 0, 141)
-    vals = np.array([margin(v) for v in grid])
+    vals = margins(grid)
     pos = np.flatnonzero(vals > 0)
     if not pos.size:
         return math.inf, 0.0
@@ -92,12 +93,17 @@ def _shell(kind: str, out, inn, *, kappa: float, tol: float, length: float | Non
     k0, k1 = int(pos[0]), int(pos[-1])
 
     def edge(lo: float, hi: float, rising: bool) -> float:
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if (margin(mid) > 0) == rising:
-                hi = mid
+        # Narrow the bracket 63-fold per round (4 rounds: 1.6e-8 of it); the end
+        # returned always has a positive margin, so the shell stays proven.
+        for _ in range(4):
+            t = np.linspace(lo, hi, 64)
+            ok = margins(t) > 0
+            if rising:
+                j = int(np.argmax(ok)) if ok.any() else 63
+                lo, hi = float(t[max(j - 1, 0)]), float(t[j])
             else:
-                lo = mid
+                j = 63 - int(np.argmax(ok[::-1])) if ok.any() else 0
+                lo, hi = float(t[j]), float(t[min(j + 1, 63)])
         return hi if rising else lo
 
     nu0 = 0.0 if k0 == 0 else edge(grid[k0 - 1], grid[k0], True)
