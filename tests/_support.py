@@ -33,3 +33,14 @@ def nist_reference(path: Path) -> dict[str, np.ndarray | float]:
             vals = [float(v) for v in m.group(1).split(",") if v.strip()]
             groups[key] = np.array(vals) if len(vals) > 1 else vals[0]
     return groups
+
+
+def loads_numba(code: str) -> bool:
+    """Whether running `code` in a fresh interpreter leaves numba imported."""
+    import subprocess
+    import sys
+
+    probe = code + "\nimport sys\nprint('numba' in sys.modules)\n"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True)
+    return out.stdout.strip() == "True"

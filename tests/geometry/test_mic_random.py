@@ -22,6 +22,7 @@ from gmpc.errors import DegenerateGeometryError
 from gmpc.geometry import _inscribed
 from gmpc.geometry._circle_common import Plane, kasa_start
 
+from .._support import loads_numba
 from ._minzone_cases import brute_mic_closed, rel, ring
 
 
@@ -129,17 +130,6 @@ def test_the_hull_free_route_declines_a_centre_on_a_chord():
     pytest.fail("no noisy arc of 186 degrees had its inscribed circle on the chord")
 
 
-@pytest.mark.parametrize("n", [100_000])
-def test_noise_free_circle_at_1e5_is_exact(n):
-    # Issue 12: 2.3e-7 too small and 628 s at 1e5 before the working-set solve.
-    t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
-    pts = 40.0 * np.column_stack([np.cos(t), np.sin(t)]) + [120.0, -35.0]
-    fit = gmpc.fit_circle(pts, method="maximum_inscribed")
-    assert rel(fit.radius, 40.0) <= 4e-15
-    np.testing.assert_allclose(fit.center, [120.0, -35.0], rtol=0, atol=1e-12)
-    assert fit.certified and len(fit.contacts) >= 3
-
-
 def test_a_lobed_bore_takes_the_hull_free_route():
     rng = np.random.default_rng(1400)
     th = rng.uniform(0.0, 2.0 * np.pi, 20_000)
@@ -153,3 +143,15 @@ def test_a_lobed_bore_takes_the_hull_free_route():
     assert d.min() >= fit.radius * (1 - 1e-15)
     ang = np.sort([math.atan2(*(pts[c.index] - fit.center)[::-1]) for c in fit.contacts])
     assert np.diff(np.append(ang, ang[0] + 2 * np.pi)).max() < np.pi
+
+
+def test_small_mic_does_not_load_the_compiler():
+    # The compiled distance pass starts above _numerics.COMPILED_FROM (4096) points.
+    assert not loads_numba(
+        "import numpy as np, gmpc\n"
+        "t = np.random.default_rng(0).uniform(0, 6.28, 4096)\n"
+        "for n in (8, 500, 4096):\n"
+        "    p = np.column_stack([np.cos(t[:n]), np.sin(t[:n])])\n"
+        "    gmpc.fit_circle(p, method='maximum_inscribed')\n"
+        "a = np.column_stack([np.cos(0.75 * t[:300]), np.sin(0.75 * t[:300])])\n"
+        "gmpc.fit_circle(a, method='maximum_inscribed')")

@@ -333,12 +333,13 @@ def test_mic_on_noisy_partial_arcs_matches_enumeration(seed):
 
 def test_mic_on_noise_free_circles_is_exact():
     # Issue 12: 1.4e-9 (n = 1e4) to 2.3e-7 (1e5) too small, and 628 s at 1e5.
-    for n in (10_000, 30_000):
+    for n in (10_000, 30_000, 100_000):
         t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
         pts = 40.0 * np.column_stack([np.cos(t), np.sin(t)]) + [120.0, -35.0]
         fit = gmpc.fit_circle(pts, method="maximum_inscribed")
         assert rel(fit.radius, 40.0) <= 4e-15
-        assert fit.certified
+        np.testing.assert_allclose(fit.center, [120.0, -35.0], rtol=0, atol=1e-12)
+        assert fit.certified and fit.iterations == 1
 
 
 def test_mcc_on_a_short_arc_says_so(rng):
