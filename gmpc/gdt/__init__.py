@@ -17,6 +17,7 @@ contacts and, given a tolerance, an ISO 14253-1 decision.
 """
 
 from ._callouts import CalloutReport, evaluate_callouts
+from ._construct import frame_from_datums
 from ._datums import datum_feature
 from ._frame import datum_frame
 from ._location import coaxiality, concentricity, symmetry
@@ -29,6 +30,7 @@ from ._results import Datum, DatumFeature, DatumFrame, ToleranceResult, Zone
 __all__ = [
     "datum_feature",
     "datum_frame",
+    "frame_from_datums",
     "datum",
     "parallelism",
     "perpendicularity",

@@ -21,12 +21,14 @@ rotation puts the frame's second axis along the machine x axis (or y) projected.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from .._validation import check_option
 from ..errors import InvalidInputError
+from ._construct import frame_from_datums
 from ._datums import (
     establish_circle,
     establish_cylinder,
@@ -40,6 +42,7 @@ from ._zones import basis_for
 __all__ = ["datum_frame"]
 
 _AXES = ("xyz", "xzy", "yxz", "yzx", "zxy", "zyx")
+_LETTERS = "xyz"
 # A datum direction within this angle (degrees) of the primary direction counts as
 # parallel to it, beyond (90 - this) as perpendicular; between is refused.
 _PARALLEL_DEG = 30.0
@@ -50,14 +53,16 @@ class _Builder:
     def __init__(self, primary: DatumFeature, secondary: DatumFeature | None):
         self.datums: list[Datum] = []
         self.notes: list[str] = []
-        self.planes: list[tuple[np.ndarray, np.ndarray]] = []
-        self.lines: list[tuple[np.ndarray, np.ndarray]] = []
+        # Per datum: the sign of the direction it sets (None: none) and the frame axes
+        # it sets the origin along, as slots 0, 1, 2 of `axes` (t3, t1, t2).
+        self.roles: list[tuple[str | None, str]] = []
+        self.clocking = 0.0
         self.shift: dict[str, float] = {}
         self.e1: np.ndarray | None = None
         if primary.feature == "plane":
             d = establish_plane_free(primary, precedence="primary")
             self.e3 = -d.direction
-            self.planes.append((d.point, d.direction))
+            self.roles.append(("-", "0"))
             self.free = {"t1", "t2", "r3"}
             self.axis_point = None
         else:
@@ -70,7 +75,7 @@ class _Builder:
                 z = -z if float(secondary.outward @ z) > 0 else z
                 d = _replace(d, direction=z)
             self.e3 = z
-            self.lines.append((d.point, z))
+            self.roles.append(("+", "12"))
             self.free = {"t3", "r3"}
             self.axis_point = d.point
         self._modifier_note(primary, "primary")
@@ -107,7 +112,7 @@ class _Builder:
                     f"be perpendicular to it.")
             d = establish_plane_fixed(spec, normal=self.e3, precedence=precedence,
                                       constraint=f"perpendicular to {primary.label}")
-            self.planes.append((d.point, d.direction))
+            self.roles.append((None, "0"))
             self.free.discard("t3")
             if self.e3 @ d.direction > 0:
                 self.notes.append(f"datum {spec.label}: the frame's first axis points out "
@@ -120,9 +125,10 @@ class _Builder:
                 self.e1 = -d.direction
                 self.free.discard("r3")
                 if "t1" in self.free:
-                    self.planes.append((d.point, d.direction))
+                    self.roles.append(("-", "1"))
                     self.free.discard("t1")
                 else:
+                    self.roles.append(("-", ""))
                     self.notes.append(f"datum {spec.label} fixes the rotation only; its "
                                       "location is not used")
             else:
@@ -138,7 +144,7 @@ class _Builder:
                         f"{self.refs()}; it adds no constraint.")
                 d = establish_plane_fixed(spec, normal=e2, precedence=precedence,
                                           constraint=f"perpendicular to {self.refs()}")
-                self.planes.append((d.point, d.direction))
+                self.roles.append((None, "2"))
                 self.free.discard("t2")
         else:
             angle = math.degrees(math.acos(min(1.0, cos_z)))
@@ -159,7 +165,7 @@ class _Builder:
         d = establish_circle(spec, axis=self.e3, u=self.u, v=self.v, origin=self.origin0,
                              precedence=precedence, constraint=f"{rel} {primary.label}")
         if "t1" in self.free and "t2" in self.free:
-            self.lines.append((d.point, self.e3))
+            self.roles.append((None, "12"))
             self.free -= {"t1", "t2"}
             self.axis_point = d.point
             self._shift(spec, d)
@@ -171,15 +177,16 @@ class _Builder:
                     f"datum {spec.label}: its axis coincides with the frame's axis, so "
                     "it cannot fix the rotation about it.")
             w /= np.linalg.norm(w)
-            beta = 0.0
             if spec.location is not None:
-                beta = math.atan2(float(spec.location[1]), float(spec.location[0]))
+                self.clocking = math.atan2(float(spec.location[1]),
+                                           float(spec.location[0]))
+            beta = self.clocking
             self.e1 = math.cos(beta) * w - math.sin(beta) * np.cross(self.e3, w)
+            self.roles.append(("+", ""))
             self.free.discard("r3")
             d = _replace(d, constraint=d.constraint + f", clocking about {self.refs()}")
         elif "t2" in self.free:
-            e2 = np.cross(self.e3, self.e1)
-            self.planes.append((d.point, e2))
+            self.roles.append((None, "2"))
             self.free.discard("t2")
         else:
             raise InvalidInputError(f"datum {spec.label}: {self.refs()} already fix every "
@@ -214,42 +221,29 @@ class _Builder:
             f"across {self.datums[0].label}")
 
     def finish(self, axes: str) -> DatumFrame:
+        start = np.eye(3)
         if self.e1 is None:
-            ref = np.eye(3)[0]
-            if abs(float(ref @ self.e3)) > 0.9:
-                ref = np.eye(3)[1]
-            self.e1 = ref - float(ref @ self.e3) * self.e3
-            self.e1 /= np.linalg.norm(self.e1)
+            # The convention for a free rotation: the frame's second axis along the
+            # machine x axis (y if x is near the primary direction), made square.
+            ref = 0 if abs(float(self.e3[0])) <= 0.9 else 1
+            i0, i1, i2 = (_LETTERS.index(c) for c in axes)
+            start = np.zeros((3, 3))
+            start[i1, ref] = 1.0
+            start[i2, 1 - ref] = 1.0
+            start[i0] = np.cross(start[(i0 + 1) % 3], start[(i0 + 2) % 3])
             self.notes.append("the rotation about the primary direction is free; the "
                               f"frame's {axes[1]} axis is set along the machine "
-                              f"{'x' if ref[0] else 'y'} axis")
-        e1 = self.e1 - float(self.e1 @ self.e3) * self.e3
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(self.e3, e1)
-        rows = np.zeros((3, 3))
-        idx = {c: i for i, c in enumerate("xyz")}
-        rows[idx[axes[0]]] = self.e3
-        rows[idx[axes[1]]] = e1
-        rows[idx[axes[2]]] = e2
-        if np.linalg.det(rows) < 0:
-            rows[idx[axes[2]]] = -e2
-        o = self.origin0.copy()
-        for p, n in self.planes:
-            o = o - float((o - p) @ n) * n
-        for p, t in self.lines:
-            o = p + float((o - p) @ t) * t
-        for p, n in self.planes:  # the lines keep the planes' constraints (orthogonal)
-            o = o - float((o - p) @ n) * n
-        canon = {"t1": "t" + axes[1], "t2": "t" + axes[2], "t3": "t" + axes[0],
-                 "r3": "r" + axes[0]}
-        free = tuple(sorted(canon[f] for f in self.free))
-        return DatumFrame(datums=tuple(self.datums), origin=o, rotation=rows, axes=axes,
-                          free=free, shift=dict(self.shift), notes=tuple(self.notes))
+                              f"{'xy'[ref]} axis")
+        directions = [None if sign is None else sign + axes[0 if k == 0 else 1]
+                      for k, (sign, _) in enumerate(self.roles)]
+        origins = ["".join(axes[int(c)] for c in slots) for _, slots in self.roles]
+        frame = frame_from_datums(self.datums, directions=directions, origins=origins,
+                                  axes=axes, start=(self.origin0, start),
+                                  clocking=self.clocking)
+        return dataclasses.replace(frame, shift=dict(self.shift), notes=tuple(self.notes))
 
 
 def _replace(d: Datum, **changes) -> Datum:
-    import dataclasses
-
     return dataclasses.replace(d, **changes)
 
 

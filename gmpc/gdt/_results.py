@@ -61,9 +61,11 @@ class Datum(Result):
     label : str
         The datum letter.
     kind : str
-        ``"plane"`` or ``"axis"``.
+        ``"plane"`` or ``"axis"`` (established by :func:`datum_frame`); also
+        ``"line"`` and ``"point"`` (given, see :meth:`from_geometry`).
     feature : str
-        The datum feature: ``"plane"``, ``"hole"`` or ``"shaft"``.
+        The datum feature: ``"plane"``, ``"hole"`` or ``"shaft"``; for a given datum,
+        what it was (e.g. ``"CIRCLE"``).
     method : str
         The association used.
     precedence : str
@@ -72,9 +74,10 @@ class Datum(Result):
         The orientation or location constraint applied, e.g. ``"perpendicular to A"``.
     point : numpy.ndarray
         A point of the datum plane or axis (machine coordinates).
-    direction : numpy.ndarray
-        For a plane, its outward unit normal (away from the material); for an axis,
-        its unit direction.
+    direction : numpy.ndarray or None
+        For a plane, its outward unit normal (away from the material); for an axis or
+        a line, its unit direction; for a point, None or a direction it carries (a
+        circle's normal).
     size : float or None
         For a hole or shaft, the diameter of the associated cylinder.
     form_error : float
@@ -115,6 +118,40 @@ class Datum(Result):
     modifier: str | None = None
     boundary: float | None = None
     notes: tuple[str, ...] = ()
+
+    @classmethod
+    def from_geometry(cls, kind: str, point: Any, direction: Any = None, *, label: str,
+                      feature: str | None = None) -> Datum:
+        """A datum given by its geometry, associated elsewhere (by a part program's fit).
+
+        For :func:`frame_from_datums`. `kind` is ``"plane"`` (`direction` its outward
+        normal), ``"axis"`` or ``"line"`` (`direction` along it) or ``"point"``
+        (`direction` optional). It carries no points: ``n_points`` is 0 and
+        ``form_error`` NaN.
+        """
+        from ..errors import InvalidInputError
+
+        if kind not in ("plane", "axis", "line", "point"):
+            raise InvalidInputError(f"kind must be one of 'plane', 'axis', 'line', 'point', "
+                                    f"got {kind!r}.")
+        p = np.array(point, dtype=np.float64)
+        if p.shape != (3,) or not np.isfinite(p).all():
+            raise InvalidInputError(f"point must be a finite 3-vector, got {point!r}.")
+        d = None
+        if direction is not None:
+            d = np.array(direction, dtype=np.float64)
+            n = float(np.sqrt(d @ d)) if d.shape == (3,) else 0.0
+            if not (n > 0 and np.isfinite(n)):
+                raise InvalidInputError(f"direction must be a finite non-zero 3-vector, "
+                                        f"got {direction!r}.")
+            if abs(n - 1.0) > 4e-16:  # unit to rounding: kept as given, bit for bit
+                d = d / n
+        elif kind != "point":
+            raise InvalidInputError(f"direction is required for a {kind} datum.")
+        return cls(label=label, kind=kind, feature=feature or kind, method="given",
+                   precedence="", constraint="none", point=p, direction=d, size=None,
+                   form_error=float("nan"), deviations=np.zeros(0), contacts=(),
+                   n_points=0, certified=False, algorithm="given (associated elsewhere)")
 
 
 @result

@@ -24,7 +24,6 @@ from ._elements import (
     Plane,
     Point,
     angle_between_elements,
-    cross,
     distance_2d,
     fit_circle_in_plane,
     fit_line_in_plane,
@@ -372,27 +371,31 @@ def h_form(vm: AvailVM, ins: Instruction) -> None:
 # --- alignment and motion ----------------------------------------------------------------
 
 def h_align_part(vm: AvailVM, ins: Instruction) -> None:
-    """ALIGNMENT/PART; plane,line,point[,axes]: a 3-2-1 alignment."""
-    plane = vm.feature(ins.args[0], ("PLANE",), "primary plane")
-    line = vm.feature(ins.args[1], ("LINE",), "secondary line")
-    datum = vm.feature(ins.args[2], ("POINT", "CIRCLE"), "origin")
-    axes = ins.args[3]
-    z = plane.normal / np.linalg.norm(plane.normal)
-    x = line.direction - float(line.direction @ z) * z
-    nx = float(np.linalg.norm(x))
-    if nx < 1e-9:
+    """ALIGNMENT/PART; plane,line,point[,axes]: a 3-2-1 alignment.
+
+    Built by ``gmpc.gdt.frame_from_datums`` from the fitted features as datums: the
+    plane's normal sets z, the line's direction made square to it sets x, and the point
+    sets the origin along the axes named (the others keep the previous alignment's).
+    """
+    from ..errors import DegenerateGeometryError
+    from ..gdt import Datum, frame_from_datums
+
+    refs = ins.args[:3]
+    plane = vm.feature(refs[0], ("PLANE",), "primary plane")
+    line = vm.feature(refs[1], ("LINE",), "secondary line")
+    datum = vm.feature(refs[2], ("POINT", "CIRCLE"), "origin")
+    names = [vm.name_of(r) for r in refs]
+    datums = [Datum.from_geometry("plane", plane.point, plane.normal, label=names[0]),
+              Datum.from_geometry("line", line.point, line.direction, label=names[1]),
+              Datum.from_geometry("point", position_of(datum), label=names[2])]
+    try:
+        frame = frame_from_datums(datums, directions=["z", "x", None],
+                                  origins=["", "", ins.args[3].lower()],
+                                  start=(vm.align.origin, vm.align.rot.T))
+    except DegenerateGeometryError:
         raise Fail("E0408", "the secondary line is perpendicular to the primary plane, so "
-                            "it cannot give the x axis.")
-    x = x / nx
-    y = cross(z, x)
-    rot = np.column_stack([x, y, z])
-    p = position_of(datum)
-    prev = vm.align.origin
-    origin = np.zeros(3)
-    for letter, e in zip("XYZ", (x, y, z), strict=True):
-        src = p if letter in axes else prev
-        origin += float(src @ e) * e
-    vm.align = Alignment(rot, origin)
+                            "it cannot give the x axis.") from None
+    vm.align = Alignment(frame.rotation.T, frame.origin)
     vm.emit("align", **vm.align.to_dict())
 
 

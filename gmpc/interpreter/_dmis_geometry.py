@@ -441,78 +441,59 @@ def angle_between(a: Element, b: Element) -> float:
 
 # --- coordinate systems ----------------------------------------------------------------------
 
-def _datum_point(el: Element, origin: np.ndarray, e: np.ndarray) -> np.ndarray:
-    """Where a datum fixes the origin along axis `e`, seen from the current origin."""
+def as_datum(el: Element, label: str):
+    """A DATDEF'd feature as an established datum: the feature as the program fitted it.
+
+    DMIS associates a datum by the feature's own GEOALG (that is its semantics), so the
+    fitted element is the datum: a plane by its point and normal, a line, cylinder or
+    cone by its axis, a point, circle or sphere by its centre (with the direction it
+    carries, for XDIR-like words).
+    """
+    from ..gdt import Datum
+
     if isinstance(el, Plane):
-        den = float(e @ el.normal)
-        if abs(den) < 1e-9:
-            raise DegenerateGeometryError("the plane is parallel to that axis, so it cannot "
-                                          "set the origin along it.")
-        t = float((el.point - origin) @ el.normal) / den
-        return origin + t * e
+        return Datum.from_geometry("plane", el.point, el.normal, label=label,
+                                   feature=el.kind)
     line = _as_line(el)
     if line is not None:
-        if abs(float(e @ line[1])) > 1 - 1e-9:
-            raise DegenerateGeometryError("a line or an axis sets no origin along its own "
-                                          "direction.")
-        p, d = line
-        return p + float((origin - p) @ d) * d
-    return location(el)
+        kind = "line" if isinstance(el, Line) else "axis"
+        return Datum.from_geometry(kind, line[0], line[1], label=label, feature=el.kind)
+    return Datum.from_geometry("point", location(el), vector_of(el), label=label,
+                               feature=el.kind)
 
 
-def datum_frame(current: Alignment, specs: list[tuple[Element, list[str]]]) -> Alignment:
-    """The coordinate system that datums fix (``DATSET``).
+def datum_frame(current: Alignment, specs: list[tuple[Element, list[str]]],
+                labels: list[str] | None = None) -> Alignment:
+    """The coordinate system that datums fix (``DATSET``), by ``gmpc.gdt.frame_from_datums``.
 
     Parameters
     ----------
     current : Alignment
         The coordinate system in force; it gives what the datums leave free.
     specs : list of (Element, list of str)
-        Each datum with its words: ``XDIR``, ``YDIR``, ``ZDIR`` (the first sets that
-        axis along the datum's direction, the second sets its axis from the datum's
+        Each datum with its words: ``XDIR``, ``-YDIR``, ... (the first sets that axis
+        along the datum's direction, the second sets its axis from the datum's
         direction made perpendicular to the first) and ``XORIG``, ``YORIG``, ``ZORIG``
         (the origin along that axis is where the datum lies).
+    labels : list of str, optional
+        The datum letters, for messages.
     """
-    dirs = [(_AXES[w.lstrip("-")[0]], el, -1.0 if w.startswith("-") else 1.0)
-            for el, words in specs for w in words if w.endswith("DIR")]
-    rot = current.rot.copy()
-    if dirs:
-        (ia, ea, sa), rest = dirs[0], dirs[1:]
-        va = vector_of(ea)
-        if va is None:
-            raise DegenerateGeometryError(f"a {ea.kind} has no direction to set an axis.")
-        axes: dict[int, np.ndarray] = {ia: sa * unit(va)}
-        if rest:
-            ib, eb, sb = rest[0]
-            vb = vector_of(eb)
-            if vb is None:
-                raise DegenerateGeometryError(f"a {eb.kind} has no direction to set an "
-                                              "axis.")
-            vb = sb * vb
-        else:
-            ib = (ia + 1) % 3
-            vb = current.rot[:, ib]
-            if abs(float(vb @ axes[ia])) > 1 - 1e-9:
-                ib = (ia + 2) % 3
-                vb = current.rot[:, ib]
-        w = vb - float(vb @ axes[ia]) * axes[ia]
-        if float(w @ w) < 1e-18:
-            raise DegenerateGeometryError("the secondary datum is parallel to the primary, "
-                                          "so it cannot set a second axis.")
-        axes[ib] = unit(w)
-        ic = 3 - ia - ib
-        # Right-handed: e_k = e_(k+1) x e_(k+2), indices modulo 3.
-        axes[ic] = cross(axes[(ic + 1) % 3], axes[(ic + 2) % 3])
-        rot = np.column_stack([axes[0], axes[1], axes[2]])
-    origin = current.origin.copy()
-    new_origin = origin.copy()
-    for el, words in specs:
-        for w in words:
-            if w.endswith("ORIG"):
-                e = rot[:, _AXES[w[0]]]
-                p = _datum_point(el, origin, e)
-                new_origin = new_origin + float((p - new_origin) @ e) * e
-    return Alignment(rot, new_origin)
+    from ..gdt import frame_from_datums
+
+    datums, directions, origins = [], [], []
+    for k, (el, words) in enumerate(specs):
+        d = as_datum(el, labels[k] if labels else str(k + 1))
+        dirs = [w[:-3].lower() for w in words if w.endswith("DIR")]
+        origins.append("".join(w[0].lower() for w in words if w.endswith("ORIG")))
+        datums.append(d)
+        directions.append(dirs[0] if dirs else None)
+        for extra in dirs[1:]:  # a second DIR word on the same datum
+            datums.append(d)
+            directions.append(extra)
+            origins.append("")
+    frame = frame_from_datums(datums, directions=directions, origins=origins,
+                              start=(current.origin, current.rot.T))
+    return Alignment(frame.rotation.T, frame.origin)
 
 
 def translate(current: Alignment, axis: str, to: np.ndarray) -> Alignment:

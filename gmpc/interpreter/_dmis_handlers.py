@@ -325,7 +325,8 @@ def h_datset_mcs(vm: DmisVM, ins: Instruction) -> None:
 def h_datset(vm: DmisVM, ins: Instruction) -> None:
     """D(name)=DATSET/DAT(a),ZDIR,ZORIG,DAT(b),XDIR,...: a system fixed by datums."""
     specs = [(vm.datum_element(letter), list(words)) for letter, words in ins.args[0]]
-    _make_current(vm, ins, datum_frame(vm.align, specs),
+    labels = [letter for letter, _ in ins.args[0]]
+    _make_current(vm, ins, datum_frame(vm.align, specs, labels),
                   tuple(letter for letter, _ in ins.args[0]))
 
 
