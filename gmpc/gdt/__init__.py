@@ -3,7 +3,9 @@
 - :func:`datum_feature` and :func:`datum_frame`: datums established by ISO 5459's
   associations (the constrained minimax plane outside the material, the maximum
   inscribed cylinder of a hole, the minimum circumscribed one of a shaft) and the
-  coordinate system of a datum reference frame;
+  coordinate system of a datum reference frame; :func:`frame_from_datums`, the frame
+  built from datums already established (the one frame builder: ``datum_frame`` and the
+  interpreters' alignments use it);
 - :func:`parallelism`, :func:`perpendicularity`, :func:`angularity`: orientation;
 - :func:`position`, :func:`coaxiality`, :func:`concentricity`, :func:`symmetry`:
   location;

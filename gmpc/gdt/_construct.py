@@ -262,8 +262,9 @@ def frame_from_datums(datums: Sequence[Datum], *, directions: Sequence[str | Non
         or None. The first datum with one sets that axis; the second sets its axis from
         its direction made square to the first. At most two. Default: the first datum
         sets ``axes[0]`` and the first later datum that can fix the rotation about it
-        (one across it, or one to clock from an earlier datum axis) sets ``axes[1]``; a
-        plane's normal is taken into the material (``"-"``), other directions as given.
+        (a direction more than 45 degrees from it, or a point or axis to clock from an
+        earlier datum axis) sets ``axes[1]``; a plane's normal is taken into the
+        material (``"-"``), other directions as given.
     origins : sequence of str, optional
         Per datum, the axes along which it sets the origin, e.g. ``"z"``, ``"xy"``,
         ``""``; each axis at most once. Default: each datum sets the axes it

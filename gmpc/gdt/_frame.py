@@ -17,6 +17,11 @@ ASME Y14.5), and takes up the freedom left:
 Freedom that no datum takes up is reported in ``free`` and set by convention: the origin
 is then the primary datum feature's centroid projected onto the datums, and a free
 rotation puts the frame's second axis along the machine x axis (or y) projected.
+
+This module is the association step: it establishes each datum under the constraints of
+those before it and decides what each one fixes (its direction, the axes of the origin
+it sets). The coordinate system is then built from the datums by
+:func:`~gmpc.gdt.frame_from_datums`, the one frame builder.
 """
 
 from __future__ import annotations

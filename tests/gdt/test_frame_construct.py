@@ -181,6 +181,23 @@ def test_bad_input():
         frame_from_datums([])
     with pytest.raises(InvalidInputError, match="direction is required for a plane datum"):
         Datum.from_geometry("plane", [0, 0, 0], label="A")
+    with pytest.raises(InvalidInputError, match="direction must be a finite non-zero"):
+        Datum.from_geometry("line", [0, 0, 0], [0, 0, 0], label="L")
+    with pytest.raises(InvalidInputError, match="point must be a finite 3-vector"):
+        Datum.from_geometry("point", [0, np.nan, 0], label="P")
+    with pytest.raises(InvalidInputError, match="kind must be one of"):
+        Datum.from_geometry("cone", [0, 0, 0], [0, 0, 1], label="K")
+
+
+def test_given_datums_and_their_frame_are_json_ready():
+    import json
+
+    A = Datum.from_geometry("plane", [0, 0, 0], [0, 0, 2], label="A")
+    P = Datum.from_geometry("point", [1, 2, 3], label="P")
+    assert A.direction.tolist() == [0.0, 0.0, 1.0]  # made unit
+    d = json.loads(json.dumps(frame_from_datums([A, P]).to_dict()))
+    assert d["datums"][1]["direction"] is None and d["datums"][1]["n_points"] == 0
+    assert d["origin"] == [1.0, 2.0, 0.0] and d["free"] == ["rz"]
 
 
 def _same(f, g):
