@@ -3,7 +3,9 @@
 - :func:`datum_feature` and :func:`datum_frame`: datums established by ISO 5459's
   associations (the constrained minimax plane outside the material, the maximum
   inscribed cylinder of a hole, the minimum circumscribed one of a shaft) and the
-  coordinate system of a datum reference frame;
+  coordinate system of a datum reference frame; :func:`frame_from_datums`, the frame
+  built from datums already established (the one frame builder: ``datum_frame`` and the
+  interpreters' alignments use it);
 - :func:`parallelism`, :func:`perpendicularity`, :func:`angularity`: orientation;
 - :func:`position`, :func:`coaxiality`, :func:`concentricity`, :func:`symmetry`:
   location;
@@ -17,6 +19,7 @@ contacts and, given a tolerance, an ISO 14253-1 decision.
 """
 
 from ._callouts import CalloutReport, evaluate_callouts
+from ._construct import frame_from_datums
 from ._datums import datum_feature
 from ._frame import datum_frame
 from ._location import coaxiality, concentricity, symmetry
@@ -29,6 +32,7 @@ from ._results import Datum, DatumFeature, DatumFrame, ToleranceResult, Zone
 __all__ = [
     "datum_feature",
     "datum_frame",
+    "frame_from_datums",
     "datum",
     "parallelism",
     "perpendicularity",
