@@ -114,8 +114,9 @@ def mic_lp(pts) -> float:
 
 
 # The LP linearises r_i about the algebraic centre, off by |e|^2 / (2 r) for a centre
-# offset e: under 1e-9 mm for the micrometre offsets here, so the radii must agree to
-# MIC_LP_TOL (mm) when both did their work.
+# offset e (under 1e-9 mm for the micrometre offsets here), and HiGHS's interior-point
+# method stops near 1e-8 mm: the radii must agree to MIC_LP_TOL (mm) when both did their
+# work.
 MIC_LP_TOL = 1e-6
 
 
@@ -158,8 +159,8 @@ start (other jobs shared the machine). A lobed bore of r = 40 mm (3 and 7 lobes,
 noise). Medians of samples that alternate gmpc's MIC, gmpc's minimum-zone roundness and
 (from 1e5) the LP, so each ratio is measured side by side: 41 samples up to n = 1000, 5
 at 1e5 and 3 at 1e6. Every MIC and MZ result was certified (proven global), and the MIC
-radius matched the LP's to {MIC_LP_TOL:g} mm (the column "MIC - LP" gives the
-difference).
+radius matched the LP's to {MIC_LP_TOL * 1e6:g} nm, as asserted (column "MIC - LP": the
+LP's own linearisation and solver tolerance).
 
 LP: one linearised one-sided LP (HiGHS `highs-ipm`), a lower bound on the iterated LP
 route. Goals: under 2 ms up to n = 1000; 50x the LP at 1e5 and above; at 1e6 no slower
