@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from ..errors import DegenerateGeometryError
+from . import _leastsq_small
 from ._numerics import (
     arc_coverage_about,
     centre_and_scale,
@@ -43,12 +44,6 @@ __all__ = [
 
 # Relative thickness below which points count as exactly collinear or coplanar.
 _FLAT = 1e-10
-
-
-def _eigengap_condition(s: np.ndarray, k: int) -> float:
-    """Sensitivity of the k-th principal direction: s0^2 / (s_k^2 - s_{k+1}^2)."""
-    gap = s[k] ** 2 - s[k + 1] ** 2
-    return math.inf if gap <= 0 else float(s[0] ** 2 / gap)
 
 
 def _eigen_axes(g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -162,12 +157,21 @@ def _plane_axes(points: np.ndarray, *, feature: str = "plane"):
     normal /= np.linalg.norm(normal)
     # Re-orthogonalise the in-plane axes against the corrected normal.
     e1 = axes[0] - (axes[0] @ normal) * normal
-    e1 /= np.linalg.norm(e1)
+    # The eigenvector's sign is arbitrary: fix it, so that every path (and LAPACK
+    # build) reports the same tilt parameters.
+    e1 = orient_largest_positive(e1 / np.linalg.norm(e1))
     e2 = np.cross(normal, e1)
     return centroid, cols, g, w, normal, e1, e2
 
 
 def plane_least_squares(points: np.ndarray) -> PlaneFit:
+    """Orthogonal least-squares plane of 3-D points (small sets may run compiled)."""
+    if points.shape[0] <= _leastsq_small.SMALL:
+        return _leastsq_small.tiered(_leastsq_small.plane, _plane_numpy, points)
+    return _plane_numpy(points)
+
+
+def _plane_numpy(points: np.ndarray) -> PlaneFit:
     """Orthogonal least-squares plane of 3-D points.
 
     The normal is the Gram matrix's smallest eigenvector, corrected by one
@@ -354,7 +358,16 @@ def project_to_plane(points: np.ndarray, *, feature: str = "circle"):
 
 
 def circle_least_squares(points: np.ndarray) -> CircleFit:
-    """Least-squares circle; 3-D points are fitted in their least-squares plane."""
+    """Least-squares circle; 3-D points are fitted in their least-squares plane.
+
+    Small 2-D sets may run on the compiled tier (`_leastsq_small`).
+    """
+    if points.shape[1] == 2 and points.shape[0] <= _leastsq_small.SMALL:
+        return _leastsq_small.tiered(_leastsq_small.circle, _circle_numpy, points)
+    return _circle_numpy(points)
+
+
+def _circle_numpy(points: np.ndarray) -> CircleFit:
     n, d = points.shape
     if d == 2:
         uv = points
@@ -390,7 +403,13 @@ def circle_least_squares(points: np.ndarray) -> CircleFit:
 
 
 def sphere_least_squares(points: np.ndarray) -> SphereFit:
-    """Least-squares sphere."""
+    """Least-squares sphere (small sets may run on the compiled tier)."""
+    if points.shape[0] <= _leastsq_small.SMALL:
+        return _leastsq_small.tiered(_leastsq_small.sphere, _sphere_numpy, points)
+    return _sphere_numpy(points)
+
+
+def _sphere_numpy(points: np.ndarray) -> SphereFit:
     n = points.shape[0]
     centroid, scale, cols = centred_columns(points)
     if is_thin(cols, 1, _FLAT):

@@ -160,8 +160,23 @@ def mcc_table(rng) -> list[list[str]]:
     return rows
 
 
-def small_table(rng) -> list[list[str]]:
+# Least-squares results must equal engeom's to this (relative radius, normal angle):
+# both solve the same problem; engeom's own error on NIST's circles is 3.1e-10 mm.
+_PEER_TOL = 1e-9
+
+
+def _same_as_engeom(name, fit, peer) -> bool:
+    if name == "plane":
+        n = np.array([peer.a, peer.b, peer.c])
+        return min(np.abs(fit.normal - n).max(), np.abs(fit.normal + n).max()) <= _PEER_TOL
+    return abs(fit.radius - peer.r) <= _PEER_TOL * fit.radius
+
+
+def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
+    """Least squares on each tier against engeom, first calls, and minimum zone."""
     from engeom import geom2, geom3
+
+    from tests.benchmarks._small_calls import first_call_ms, on_tier
 
     n = 100
     ring = profile(KINDS[0], n, rng)
@@ -172,16 +187,24 @@ def small_table(rng) -> list[list[str]]:
                              + 5e-4 * rng.normal(size=n)])
     ball = rng.normal(size=(n, 3))
     ball = 12.7 * ball / np.linalg.norm(ball, axis=1)[:, None] + 1e-3 * rng.normal(size=(n, 3))
-    rows = []
+    rows, first = [], []
     peers = {
-        "circle": (lambda: gmpc.fit_circle(ring), lambda: geom2.Circle2.from_fit(ring)),
-        "plane": (lambda: gmpc.fit_plane(plate), lambda: geom3.Plane3.from_fit(plate)),
-        "sphere": (lambda ball=ball: gmpc.fit_sphere(ball), lambda: geom3.Sphere3.from_fit(ball)),
+        "circle": (ring, gmpc.fit_circle, geom2.Circle2.from_fit),
+        "plane": (plate, gmpc.fit_plane, geom3.Plane3.from_fit),
+        "sphere": (ball, gmpc.fit_sphere, geom3.Sphere3.from_fit),
     }
-    for name, (ours, theirs) in peers.items():
-        t, te = (1e3 * x for x in paired_medians([ours, theirs]))
-        rows.append([f"least squares {name}", f"{t:.3f}", f"{te:.3f}", f"{t / te:.1f}",
-                     "2x engeom", _met(t <= 2 * te)])
+    for name, (pts, ours, theirs) in peers.items():
+        compiled = on_tier("compiled", lambda ours=ours, pts=pts: ours(pts))
+        numpy_ = on_tier("numpy", lambda ours=ours, pts=pts: ours(pts))
+        peer = theirs(pts)
+        assert _same_as_engeom(name, compiled(), peer) and _same_as_engeom(name, numpy_(), peer)
+        t, tn, te = (1e3 * x for x in paired_medians(
+            [compiled, numpy_, lambda theirs=theirs, pts=pts: theirs(pts)]))
+        rows.append([f"least squares {name}", f"{t:.4f}", f"{tn:.3f}", f"{te:.4f}",
+                     f"{t / te:.1f}", f"{tn / te:.0f}", "2x engeom", _met(t <= 2 * te)])
+        first.append([name] + [f"{first_call_ms(name, pts, who):.2f}"
+                               for who in ("auto", "always", "engeom")])
+        print(rows[-1], first[-1], flush=True)
     for name, call in (("minimum-zone roundness",
                         lambda: gmpc.fit_circle(ring, method="minimum_zone")),
                        ("minimum-zone straightness",
@@ -190,17 +213,16 @@ def small_table(rng) -> list[list[str]]:
                         lambda: gmpc.fit_plane(plate, method="minimum_zone"))):
         assert call().certified
         t = 1e3 * paired_medians([call])[0]
-        rows.append([name, f"{t:.3f}", "-", "-", "0.3 ms", _met(t <= 0.3)])
-    for row in rows:
-        print(row, flush=True)
-    return rows
+        rows.append([name, f"{t:.3f}", "-", "-", "-", "-", "0.3 ms", _met(t <= 0.3)])
+        print(rows[-1], flush=True)
+    return rows, first
 
 
 def main() -> None:
     load = os.getloadavg()[0]
     rng = np.random.default_rng(20261216)
     kinds = kinds_table(rng)
-    small = small_table(rng)
+    small, first = small_table(rng)
     mcc = mcc_table(rng)
     mic = mic_table(rng)
     body = f"""## Circle evaluators: profile kinds, MIC, MCC, small calls (`bench_circles.py`)
@@ -220,7 +242,20 @@ LP: one linearised Chebyshev LP (HiGHS), a lower bound on the LP route. Goal: 50
 
 ### Small calls (n = 100)
 
-{markdown_table(["fit", "gmpc (ms)", "engeom (ms)", "gmpc / engeom", "goal", "met"], small)}
+Small least-squares fits run on numpy first and move to compiled kernels once their
+time adds up to the one-off cost of loading those (docs/least-squares.md, "Small fits").
+"Compiled" is the steady state after that switch, "numpy" the tier before it; both
+returned engeom's radius (normal, for the plane) to 1e-9 in every timed row.
+
+{markdown_table(["fit", "gmpc compiled (ms)", "gmpc numpy (ms)", "engeom (ms)",
+                 "compiled / engeom", "numpy / engeom", "goal", "met"], small)}
+
+The first call in a fresh process, imports excluded (median of 5 processes, ms): what a
+command that makes one fit pays by default ("auto", the numpy tier), what it would pay
+if it went straight to the kernels ("always": loading numba and the cached kernels),
+and engeom's.
+
+{markdown_table(["fit", "gmpc auto", "gmpc always", "engeom"], first)}
 
 ### Minimum circumscribed circle and sphere against engeom
 

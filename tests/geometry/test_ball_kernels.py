@@ -190,6 +190,7 @@ def test_jit_falls_back_to_no_cache_where_none_can_be_written(monkeypatch):
 
 
 def test_small_fits_do_not_load_the_compiler():
+    import os
     import subprocess
     import sys
 
@@ -198,6 +199,8 @@ def test_small_fits_do_not_load_the_compiler():
             "gmpc.fit_circle(p); gmpc.fit_circle(p, method='minimum_zone')\n"
             "gmpc.fit_line(p); gmpc.fit_line(p, method='minimum_zone')\n"
             "print('numba' in sys.modules)\n")
+    # The default setting: small fits start on numpy (gmpc/geometry/_tiers.py).
+    env = {k: v for k, v in os.environ.items() if k != "GMPC_COMPILED"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
+                         check=True, env=env)
     assert out.stdout.strip() == "False"

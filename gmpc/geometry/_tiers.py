@@ -1,0 +1,75 @@
+"""When small fits move from numpy to compiled kernels: a ski-rental rule.
+
+A small fit on the numpy path costs a few hundred microseconds; the compiled kernel
+does it in a few, but the first compiled call of a process pays a one-off load
+(importing numba, initialising it, and loading the cached machine code). A CLI run
+that makes one fit must not pay that; a lot simulation that makes 1e5 fits should.
+
+The rule (the ski-rental problem, 2-competitive): small fits run on numpy and add
+their time to a process-wide account; once the account exceeds the one-off cost of
+switching, the next small fit loads the kernels and every later one uses them. No
+process then spends more than twice what the better choice in hindsight would have.
+
+The environment setting ``GMPC_COMPILED`` (read once, at the first small fit) forces
+either path: ``auto`` (the default, the rule above), ``always`` or ``never``.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from ..errors import InvalidInputError
+
+__all__ = ["use_compiled", "charge", "mode"]
+
+# The one-off cost of the switch, in seconds, measured on the 2-core development
+# machine with numba's disk cache warm: in a fresh process, importing numba took
+# 0.17-0.31 s, the kernel module 0.10 s and the first kernel call 0.37 s (numba's own
+# initialisation), 0.65-0.8 s in all (1.3-1.4 s under heavy load). With numba already
+# loaded and initialised (a large fit ran), loading the small-fit kernels took
+# 0.07-0.08 s. Set to the typical figures, not the worst, as the rule needs.
+SWITCH_COST_FRESH = 0.8
+SWITCH_COST_LOADED = 0.1
+
+_MODES = ("auto", "always", "never")
+
+_mode: str | None = None
+_spent = 0.0  # seconds spent in small numpy fits so far
+_switched = False
+
+
+def mode() -> str:
+    """The ``GMPC_COMPILED`` setting, read from the environment once per process."""
+    global _mode
+    if _mode is None:
+        value = os.environ.get("GMPC_COMPILED", "auto").strip().lower() or "auto"
+        if value not in _MODES:
+            raise InvalidInputError(
+                f"the environment setting GMPC_COMPILED must be 'auto', 'always' or "
+                f"'never'; got {os.environ.get('GMPC_COMPILED')!r}."
+            )
+        _mode = value
+    return _mode
+
+
+def use_compiled() -> bool:
+    """Whether this small fit should run on the compiled kernels."""
+    global _switched
+    if _switched:
+        return True
+    m = mode()
+    if m == "never":
+        return False
+    if m == "auto":
+        cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
+        if _spent < cost:
+            return False
+    _switched = True
+    return True
+
+
+def charge(seconds: float) -> None:
+    """Add the time of one small numpy fit to the account."""
+    global _spent
+    _spent += seconds

@@ -1,0 +1,77 @@
+"""Timing small fits on each tier (gmpc/geometry/_tiers.py) and in fresh processes.
+
+`on_tier` runs the public fit on the numpy or the compiled tier whatever the
+process's account says; `first_call_ms` times the first call of a fresh process (what
+a CLI user pays), with the fit's own imports done before the clock starts.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from gmpc.geometry import _tiers
+
+__all__ = ["on_tier", "first_call_ms"]
+
+_ROOT = Path(__file__).resolve().parents[2]
+
+
+def on_tier(tier: str, call: Callable[[], object]) -> Callable[[], object]:
+    """`call`, run with small fits forced onto `tier` ("numpy" or "compiled")."""
+    mode = "never" if tier == "numpy" else "always"
+
+    def run():
+        saved = _tiers._mode, _tiers._switched
+        _tiers._mode, _tiers._switched = mode, False
+        try:
+            return call()
+        finally:
+            _tiers._mode, _tiers._switched = saved
+
+    return run
+
+
+_SCRIPT = """
+import sys, time
+import numpy as np
+pts = np.load(sys.argv[1])
+which = sys.argv[2]
+if which == "engeom":
+    from engeom import geom2, geom3
+    fit = {"circle": geom2.Circle2.from_fit, "plane": geom3.Plane3.from_fit,
+           "sphere": geom3.Sphere3.from_fit}[sys.argv[3]]
+else:
+    import gmpc
+    fit = getattr(gmpc, "fit_" + sys.argv[3])
+t0 = time.perf_counter()
+fit(pts)
+print(time.perf_counter() - t0)
+"""
+
+
+def first_call_ms(feature: str, points: np.ndarray, who: str, *, repeat: int = 5) -> float:
+    """Median time (ms) of the first fit in a fresh process, imports excluded.
+
+    `who` is "engeom", or a ``GMPC_COMPILED`` value for gmpc ("auto" is what a user
+    gets by default; "always" shows the one-off cost of loading the kernels).
+    """
+    env = {k: v for k, v in os.environ.items() if k != "GMPC_COMPILED"}
+    if who != "engeom":
+        env["GMPC_COMPILED"] = who
+    env["PYTHONPATH"] = str(_ROOT)
+    times = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "points.npy")
+        np.save(path, points)
+        for _ in range(repeat):
+            out = subprocess.run([sys.executable, "-c", _SCRIPT, path, who, feature],
+                                 capture_output=True, text=True, env=env, check=True)
+            times.append(float(out.stdout.strip()))
+    return 1e3 * float(np.median(times))
