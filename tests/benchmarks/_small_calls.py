@@ -18,9 +18,23 @@ import numpy as np
 
 from gmpc.geometry import _tiers
 
-__all__ = ["on_tier", "first_call_ms"]
+__all__ = ["on_tier", "first_call_ms", "same_as_engeom", "PEER_TOL"]
 
 _ROOT = Path(__file__).resolve().parents[2]
+
+
+# Least-squares results must equal engeom's to this (relative radius, normal
+# components): both solve the same problem; engeom's own error on NIST's circles is
+# 3.1e-10 mm.
+PEER_TOL = 1e-9
+
+
+def same_as_engeom(feature: str, fit, peer) -> bool:
+    """Whether a gmpc fit and engeom's (Circle2, Sphere3 or Plane3) agree to PEER_TOL."""
+    if feature == "plane":
+        n = np.array([peer.a, peer.b, peer.c])
+        return min(np.abs(fit.normal - n).max(), np.abs(fit.normal + n).max()) <= PEER_TOL
+    return abs(fit.radius - peer.r) <= PEER_TOL * fit.radius
 
 
 def on_tier(tier: str, call: Callable[[], object]) -> Callable[[], object]:

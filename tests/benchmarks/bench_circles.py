@@ -160,23 +160,11 @@ def mcc_table(rng) -> list[list[str]]:
     return rows
 
 
-# Least-squares results must equal engeom's to this (relative radius, normal angle):
-# both solve the same problem; engeom's own error on NIST's circles is 3.1e-10 mm.
-_PEER_TOL = 1e-9
-
-
-def _same_as_engeom(name, fit, peer) -> bool:
-    if name == "plane":
-        n = np.array([peer.a, peer.b, peer.c])
-        return min(np.abs(fit.normal - n).max(), np.abs(fit.normal + n).max()) <= _PEER_TOL
-    return abs(fit.radius - peer.r) <= _PEER_TOL * fit.radius
-
-
 def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
     """Least squares on each tier against engeom, first calls, and minimum zone."""
     from engeom import geom2, geom3
 
-    from tests.benchmarks._small_calls import first_call_ms, on_tier
+    from tests.benchmarks._small_calls import first_call_ms, on_tier, same_as_engeom
 
     n = 100
     ring = profile(KINDS[0], n, rng)
@@ -197,7 +185,7 @@ def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
         compiled = on_tier("compiled", lambda ours=ours, pts=pts: ours(pts))
         numpy_ = on_tier("numpy", lambda ours=ours, pts=pts: ours(pts))
         peer = theirs(pts)
-        assert _same_as_engeom(name, compiled(), peer) and _same_as_engeom(name, numpy_(), peer)
+        assert same_as_engeom(name, compiled(), peer) and same_as_engeom(name, numpy_(), peer)
         t, tn, te = (1e3 * x for x in paired_medians(
             [compiled, numpy_, lambda theirs=theirs, pts=pts: theirs(pts)]))
         rows.append([f"least squares {name}", f"{t:.4f}", f"{tn:.3f}", f"{te:.4f}",

@@ -144,6 +144,39 @@ def _fmt_t(t):
     return f"{t * 1e3:.3g} ms" if t < 1 else f"{t:.3g} s"
 
 
+def tier_table(rng) -> tuple[list[list[str]], list[list[str]]]:
+    """Small sets on each tier against engeom (paired), and first calls of a process."""
+    from engeom.geom2 import Circle2
+    from engeom.geom3 import Plane3
+
+    from tests.benchmarks._paired import paired_medians
+    from tests.benchmarks._small_calls import first_call_ms, on_tier, same_as_engeom
+
+    rows, first = [], []
+    for n in (10, 100, 1000):
+        center = np.array([812.5, -433.2])
+        ring = C.circle2d(rng, n=n, center=center, radius=40.0, amplitude=2e-3)
+        normal = np.array([0.2, -0.3, 0.93]) / np.linalg.norm([0.2, -0.3, 0.93])
+        plate = C.plane(rng, n=n, point=np.array([512.0, -300.0, 95.0]), normal=normal,
+                        amplitude=2e-3)
+        for name, pts, ours, theirs in (("circle", ring, gmpc.fit_circle, Circle2.from_fit),
+                                        ("plane", plate, gmpc.fit_plane, Plane3.from_fit)):
+            compiled = on_tier("compiled", lambda ours=ours, pts=pts: ours(pts))
+            numpy_ = on_tier("numpy", lambda ours=ours, pts=pts: ours(pts))
+            peer = theirs(pts)
+            assert same_as_engeom(name, compiled(), peer)
+            assert same_as_engeom(name, numpy_(), peer)
+            t, tn, te = (1e3 * x for x in paired_medians(
+                [compiled, numpy_, lambda theirs=theirs, pts=pts: theirs(pts)]))
+            rows.append([name, f"{n}", f"{t:.4f}", f"{tn:.3f}", f"{te:.4f}",
+                         f"{t / te:.1f}", f"{tn / te:.0f}"])
+            if n == 1000:
+                first.append([name, f"{n}"] + [f"{first_call_ms(name, pts, who):.2f}"
+                                              for who in ("auto", "always", "engeom")])
+            print(rows[-1], flush=True)
+    return rows, first
+
+
 def main() -> None:
     rng = np.random.default_rng(20261214)
     sizes = [1_000, 100_000, 1_000_000]
@@ -219,6 +252,7 @@ def main() -> None:
     plane_table = markdown_table(pheader, prows)
     pratio = ptimes_1e6.get("engeom", math.nan) / ptimes_1e6["gmpc"]
 
+    tiers, first = tier_table(rng)
     body = "\n\n".join([
         "## Least-squares circle and plane against peers",
         lines[0],
@@ -229,6 +263,17 @@ def main() -> None:
         "### Plane",
         plane_table,
         f"At 1e6 points engeom's median time is {pratio:.2f}x gmpc's.",
+        "### Small sets: the compiled and numpy tiers",
+        "Fits of up to 4096 points start on numpy and move to compiled kernels once their "
+        "time adds up to the one-off cost of loading those (docs/least-squares.md, \"Small "
+        "fits\"). Compiled is the steady state after the switch. Paired medians (ms); "
+        "every timed result matched engeom's radius or normal to 1e-9.",
+        markdown_table(["fit", "n", "gmpc compiled", "gmpc numpy", "engeom",
+                        "compiled / engeom", "numpy / engeom"], tiers),
+        "First call in a fresh process, imports excluded (median of 5 processes, ms): "
+        "the default (\"auto\", numpy), straight to the kernels (\"always\", which "
+        "loads numba and the cached kernels), and engeom.",
+        markdown_table(["fit", "n", "gmpc auto", "gmpc always", "engeom"], first),
     ])
     write_section("leastsq", body)
     print(body)
