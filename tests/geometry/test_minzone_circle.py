@@ -20,6 +20,7 @@ from gmpc.errors import DegenerateGeometryError, InvalidInputError
 from ._minzone_cases import (
     brute_mcc,
     brute_mic,
+    brute_mic_closed,
     brute_roundness,
     nist_circles,
     rel,
@@ -320,35 +321,6 @@ def test_mic_centred_on_the_chord_of_a_gap(rng):
     pytest.fail("no noisy arc of 186 degrees had its inscribed circle on the chord")
 
 
-def brute_mic_closed(pts):
-    """The interior best (brute_mic) or the best centre on a hull edge, by enumeration.
-
-    Along an edge the clearance is largest at an end or where the edge crosses the
-    bisector of two points; every such crossing is tried.
-    """
-    import itertools
-
-    from scipy.spatial import ConvexHull
-
-    best = brute_mic(pts)
-    v = pts[ConvexHull(pts).vertices]
-    pairs = np.array(list(itertools.combinations(range(pts.shape[0]), 2)))
-    pi, pj = pts[pairs[:, 0]], pts[pairs[:, 1]]
-    for a, b in zip(v, np.roll(v, -1, axis=0), strict=True):
-        e = b - a
-        # |a + t e - p_i|^2 = |a + t e - p_j|^2 is linear in t.
-        num = (np.einsum("ij,ij->i", pj, pj) - np.einsum("ij,ij->i", pi, pi)
-               - 2 * (pj - pi) @ a)
-        den = 2 * (pj - pi) @ e
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = num / den
-        t = np.concatenate([t[np.isfinite(t) & (t >= 0) & (t <= 1)], [0.0, 1.0]])
-        x = a + t[:, None] * e
-        d = np.linalg.norm(x[:, None, :] - pts[None, :, :], axis=2).min(axis=1)
-        best = max(best, float(d.max()))
-    return best
-
-
 @pytest.mark.parametrize("seed", range(15))
 def test_mic_on_noisy_partial_arcs_matches_enumeration(seed):
     rng = np.random.default_rng(950 + seed)
@@ -361,12 +333,13 @@ def test_mic_on_noisy_partial_arcs_matches_enumeration(seed):
 
 def test_mic_on_noise_free_circles_is_exact():
     # Issue 12: 1.4e-9 (n = 1e4) to 2.3e-7 (1e5) too small, and 628 s at 1e5.
-    for n in (10_000, 30_000):
+    for n in (10_000, 30_000, 100_000):
         t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
         pts = 40.0 * np.column_stack([np.cos(t), np.sin(t)]) + [120.0, -35.0]
         fit = gmpc.fit_circle(pts, method="maximum_inscribed")
         assert rel(fit.radius, 40.0) <= 4e-15
-        assert fit.certified
+        np.testing.assert_allclose(fit.center, [120.0, -35.0], rtol=0, atol=1e-12)
+        assert fit.certified and fit.iterations == 1
 
 
 def test_mcc_on_a_short_arc_says_so(rng):
