@@ -140,7 +140,18 @@ def mec(w: np.ndarray, tol: float, guess=None):
         k = int(np.argmax(d))
         if d[k] <= r + tol:
             break
-        c, r, support = _circle_of_few(w, support + [k], tol)
+        if k in support:
+            # The farthest point is on the support already: the circle through nearly
+            # coincident support points misses them by its own rounding (more than
+            # tol). About c, the radius d[k] holds every point; nothing else is out.
+            r = float(d[k])
+            break
+        few = _circle_of_few(w, support + [k], tol)
+        if few is None:  # rounding left no candidate holding the few: Welzl decides
+            c, r, support = _welzl(w, tol)
+            support = list(support)
+            break
+        c, r, support = few
     else:
         c, r, support = _welzl(w, tol)
         support = list(support)
