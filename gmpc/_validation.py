@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import operator
 from collections.abc import Iterable
 from typing import Any
 
@@ -150,7 +151,7 @@ def _extent(arr: np.ndarray) -> float:
     """
     first = arr[0].tolist()
     for row in (arr[arr.shape[0] // 2].tolist(), arr[-1].tolist()):
-        if max(abs(a - b) for a, b in zip(row, first, strict=True)) >= 1e-99:
+        if max(map(abs, map(operator.sub, row, first))) >= 1e-99:
             return 1e-99
     return float(np.ptp(arr, axis=0).max())
 

@@ -1,18 +1,12 @@
 """Compiled least-squares circle (2-D), sphere and plane for small point sets.
 
-The same algorithms as `_leastsq` (centre and scale, Kasa start, Gauss-Newton with
-Levenberg-Marquardt safeguarding and a polish to the rounding floor, one step in the
-input's own units), written as loops so that a fit of 100 points costs a few
+The algorithms of `_leastsq`, step for step, as loops: a fit of 100 points costs
 microseconds instead of hundreds of small numpy calls. Each kernel also computes the
-derived figures (covariance, condition number, stationarity certificate).
-
-A kernel returns status 0 when it finished, and 1 when the input needs a branch that
-only the numpy path implements (data near the collinear or coplanar threshold, normal
-equations too poorly conditioned for a direct solve, no convergence): the caller then
-runs the numpy path, which decides and raises exactly as before.
-
-Self-contained on purpose: numba's per-file cache does not notice edits to kernels
-imported from another module, so nothing here calls into another kernel module.
+derived figures (covariance, condition number, certificate). Status 1 means the input
+needs a branch only the numpy path has (near the collinear or coplanar threshold,
+normal equations too poorly conditioned for a direct solve, no convergence); the
+caller then runs numpy, which decides and raises as before. Self-contained: numba's
+per-file cache does not notice edits to kernels imported from another module.
 """
 
 from __future__ import annotations
@@ -80,69 +74,71 @@ def _sym_eig(a):
                 w[p, q] = w[q, p] = 0.0
         if not rotated:
             break
+    # Decreasing order, eigenvectors as rows (a selection sort: m <= 4).
     vals = np.empty(m)
     for i in range(m):
         vals[i] = w[i, i]
-    order = np.argsort(-vals)
-    out_w = np.empty(m)
-    out_v = np.empty((m, m))
     for i in range(m):
-        out_w[i] = vals[order[i]]
-        for k in range(m):
-            out_v[i, k] = v[k, order[i]]
-    return out_w, out_v
+        best = i
+        for j in range(i + 1, m):
+            if vals[j] > vals[best]:
+                best = j
+        if best != i:
+            vals[i], vals[best] = vals[best], vals[i]
+            for k in range(m):
+                v[k, i], v[k, best] = v[k, best], v[k, i]
+    return vals, v.T
 
 
 @jit
-def _solve(a, b, out):
-    """Solve a x = b by Gaussian elimination with partial pivoting; False if singular."""
+def _lu(a, rhs):
+    """Solve a x = rhs for every column of rhs, in place; the LU factor, or None.
+
+    Gaussian elimination with partial pivoting on a copy of a; None if a is singular.
+    """
     m = a.shape[0]
     lu = a.copy()
-    x = b.copy()
     for k in range(m):
         piv = k
-        big = abs(lu[k, k])
         for i in range(k + 1, m):
-            if abs(lu[i, k]) > big:
-                big = abs(lu[i, k])
+            if abs(lu[i, k]) > abs(lu[piv, k]):
                 piv = i
-        if big == 0.0:
-            return False
+        if lu[piv, k] == 0.0:
+            return None
         if piv != k:
             for j in range(m):
-                tmp = lu[k, j]
-                lu[k, j] = lu[piv, j]
-                lu[piv, j] = tmp
-            tmp = x[k]
-            x[k] = x[piv]
-            x[piv] = tmp
+                lu[k, j], lu[piv, j] = lu[piv, j], lu[k, j]
+            for j in range(rhs.shape[1]):
+                rhs[k, j], rhs[piv, j] = rhs[piv, j], rhs[k, j]
         for i in range(k + 1, m):
             f = lu[i, k] / lu[k, k]
             for j in range(k + 1, m):
                 lu[i, j] -= f * lu[k, j]
-            x[i] -= f * x[k]
-    for k in range(m - 1, -1, -1):
-        s = x[k]
-        for j in range(k + 1, m):
-            s -= lu[k, j] * out[j]
-        out[k] = s / lu[k, k]
-    return True
+            for j in range(rhs.shape[1]):
+                rhs[i, j] -= f * rhs[k, j]
+    for c in range(rhs.shape[1]):
+        for k in range(m - 1, -1, -1):
+            t = rhs[k, c]
+            for j in range(k + 1, m):
+                t -= lu[k, j] * rhs[j, c]
+            rhs[k, c] = t / lu[k, k]
+    return lu
+
+
+@jit
+def _solve(a, b, out):
+    """Solve a x = b (partial pivoting) into out; False if a is singular."""
+    out[:] = b
+    return _lu(a, out.reshape((out.shape[0], 1))) is not None
 
 
 @jit
 def _inverse(a, out):
-    """Inverse of a small matrix, column by column; False if singular."""
-    m = a.shape[0]
-    e = np.zeros(m)
-    col = np.empty(m)
-    for j in range(m):
-        e[:] = 0.0
-        e[j] = 1.0
-        if not _solve(a, e, col):
-            return False
-        for i in range(m):
-            out[i, j] = col[i]
-    return True
+    """Inverse of a small matrix into out; False if singular."""
+    out[:, :] = 0.0
+    for i in range(a.shape[0]):
+        out[i, i] = 1.0
+    return _lu(a, out) is not None
 
 
 @jit
@@ -163,16 +159,9 @@ def _derived(a, g, resid, scale, n_params, cov):
             for j in range(m):
                 cov[i, j] *= sigma2
         has_cov = True
-    norms = np.empty(m)
-    for i in range(m):
-        norms[i] = math.sqrt(a[i, i])
-    unit = np.empty((m, m))
-    for i in range(m):
-        for j in range(m):
-            ni = norms[i] if norms[i] != 0.0 else 1.0
-            nj = norms[j] if norms[j] != 0.0 else 1.0
-            unit[i, j] = a[i, j] / (ni * nj)
-    w, _ = _sym_eig(unit)
+    norms = np.sqrt(np.diag(a))
+    nz = np.where(norms == 0.0, 1.0, norms)
+    w, _ = _sym_eig(a / np.outer(nz, nz))
     cond = math.inf if w[m - 1] <= 0.0 else math.sqrt(w[0] / w[m - 1])
     rn = math.sqrt(rr)
     slack = 1e-9 * rn + 64.0 * _EPS * scale * math.sqrt(n)
@@ -305,6 +294,20 @@ def _gn_step(a, g, lam, step):
     m = a.shape[0]
     neg = -g
     if lam == 0.0:
+        # The numpy path solves when eigvalsh(A) puts the smallest eigenvalue above
+        # 1e-10 of the largest. Gershgorin's discs settle the clear cases (a margin of
+        # 100 covers the rounding of either estimate); Jacobi decides the rest.
+        lo = math.inf
+        hi = 0.0
+        for i in range(m):
+            off = 0.0
+            for j in range(m):
+                if j != i:
+                    off += abs(a[i, j])
+            lo = min(lo, a[i, i] - off)
+            hi = max(hi, a[i, i] + off)
+        if lo > 1e-8 * hi:
+            return _solve(a, neg, step)
         w, _ = _sym_eig(a)
         if w[m - 1] > 1e-10 * w[0]:
             return _solve(a, neg, step)
@@ -325,6 +328,16 @@ def _orient(v):
             big = k
     if v[big] < 0.0:
         v *= -1.0
+
+
+@jit
+def _quad(u, m, v):
+    """u^T m v for 3-vectors."""
+    s = 0.0
+    for k in range(3):
+        for t in range(3):
+            s += u[k] * m[k, t] * v[t]
+    return s
 
 
 @jit
@@ -411,7 +424,11 @@ def _polish(q, x, step, it, prev):
 
 @jit
 def _kasa(q, x):
-    """Algebraic (Kasa) start in centred, scaled coordinates; False if singular."""
+    """Algebraic (Kasa) start in centred, scaled coordinates, into x.
+
+    Returns the status (1: singular, or too thin to settle here) after the numpy
+    path's is_thin test on the Gram matrix, which is the block a[:d, :d] of the sums.
+    """
     n, d = q.shape
     m = d + 1
     a = np.zeros((m, m))
@@ -429,16 +446,20 @@ def _kasa(q, x):
     for k in range(m):
         for j in range(k):
             a[k, j] = a[j, k]
+    w, _ = _sym_eig(a[:d, :d].copy())
+    # Collinear (and, for spheres, coplanar) data near the threshold: numpy decides.
+    if w[1] <= _THIN_QUICK * w[0] or (d == 3 and w[2] <= _THIN_QUICK * w[0]):
+        return 1
     a[d, d] = n
     sol = np.empty(m)
     if not _solve(a, rhs, sol):
-        return False
+        return 1
     cc = 0.0
     for k in range(d):
         x[k] = sol[k] / 2.0
         cc += x[k] * x[k]
     x[d] = math.sqrt(max(sol[d] + cc, 1e-300))
-    return True
+    return 0
 
 
 @jit
@@ -492,12 +513,8 @@ def radial_fit(points):
     resid = np.empty(n)
     cov = np.empty((m, m))
     info = np.zeros(6)
-    w, _ = _sym_eig(_gram(q))
-    # Collinear (and, for spheres, coplanar) data near the threshold: numpy decides.
-    if w[1] <= _THIN_QUICK * w[0] or (d == 3 and w[2] <= _THIN_QUICK * w[0]):
-        return 1, centre, resid, cov, 0, (False, False), info
     x = np.empty(m)
-    if not _kasa(q, x):
+    if _kasa(q, x):
         return 1, centre, resid, cov, 0, (False, False), info
     status, iters = _gauss_newton(q, x)
     if status != 0:
@@ -506,10 +523,7 @@ def radial_fit(points):
         info[4] = _arc_cover(q, x[0], x[1])
     # One Gauss-Newton step in the input's own units removes the rounding of mapping
     # the scaled solution back; residuals are updated linearly (the step is tiny).
-    start = np.empty(m)
-    for k in range(d):
-        start[k] = centroid[k] + scale * x[k]
-    start[d] = scale * x[d]
+    start = np.append(centroid + scale * x[:d], scale * x[d])
     a = np.empty((m, m))
     g = np.empty(m)
     u = np.empty((n, d))
@@ -522,22 +536,12 @@ def radial_fit(points):
             for k in range(d):
                 corr += u[i, k] * step[k]
             resid[i] -= corr
-        g2 = g.copy()
-        for i in range(m):
-            for j in range(m):
-                g2[i] += a[i, j] * step[j]
-        g[:] = g2
-        for i in range(m):
-            start[i] += step[i]
-    for k in range(d):
-        centre[k] = start[k]
+        g = g + (a * step).sum(axis=1)
+        start += step
+    centre[:] = start[:d]
     has_cov, cond, certified = _derived(a, g, resid, scale, m, cov)
     lo, hi, rms = _stats(resid)
-    info[0] = start[d]
-    info[1] = lo
-    info[2] = hi
-    info[3] = rms
-    info[5] = cond
+    info[0], info[1], info[2], info[3], info[5] = start[d], lo, hi, rms, cond
     return 0, centre, resid, cov, iters, (has_cov, certified), info
 
 
@@ -581,20 +585,11 @@ def plane_fit(points):
             break
         # One Gauss-Newton step on the two tilts, with residuals evaluated on the data.
         for j in range(2):
-            uu = 0.0
-            aq = 0.0
-            for k in range(3):
-                aq += axes[j, k] * qd[k]
-                for t in range(3):
-                    uu += axes[j, k] * gm[k, t] * axes[j, t]
+            uu = _quad(axes[j], gm, axes[j])
             if uu > 0.0:
-                for k in range(3):
-                    normal[k] -= aq / uu * axes[j, k]
+                normal -= (axes[j] * qd).sum() / uu * axes[j]
         normal /= _norm(normal)
-        e1[:] = axes[0]
-        dot = e1[0] * normal[0] + e1[1] * normal[1] + e1[2] * normal[2]
-        for k in range(3):
-            e1[k] -= dot * normal[k]
+        e1[:] = axes[0] - (axes[0] * normal).sum() * normal
         e1 /= _norm(e1)
         _orient(e1)  # as the numpy path: the eigenvector's sign is arbitrary
         e2[0] = normal[1] * e1[2] - normal[2] * e1[1]
@@ -605,17 +600,9 @@ def plane_fit(points):
     a[0, 0] = n
     a[0, 1] = a[1, 0] = -(e1[0] * sums[0] + e1[1] * sums[1] + e1[2] * sums[2])
     a[0, 2] = a[2, 0] = -(e2[0] * sums[0] + e2[1] * sums[1] + e2[2] * sums[2])
-    g11 = 0.0
-    g12 = 0.0
-    g22 = 0.0
-    for k in range(3):
-        for t in range(3):
-            g11 += e1[k] * gm[k, t] * e1[t]
-            g12 += e1[k] * gm[k, t] * e2[t]
-            g22 += e2[k] * gm[k, t] * e2[t]
-    a[1, 1] = g11
-    a[1, 2] = a[2, 1] = g12
-    a[2, 2] = g22
+    a[1, 1] = _quad(e1, gm, e1)
+    a[1, 2] = a[2, 1] = _quad(e1, gm, e2)
+    a[2, 2] = _quad(e2, gm, e2)
     grad = np.empty(3)
     grad[0] = -sdev
     grad[1] = e1[0] * qd[0] + e1[1] * qd[1] + e1[2] * qd[2]

@@ -12,11 +12,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .._results import owned
+from .._results import taking_ownership
 from . import _tiers
 from ._results import CircleFit, PlaneFit, SphereFit
 
 __all__ = ["SMALL", "tiered"]
+
+_CIRCLE = taking_ownership(CircleFit)
+_SPHERE = taking_ownership(SphereFit)
+_PLANE = taking_ownership(PlaneFit)
 
 # Fits of at most this many points are "small": they may run on the compiled tier.
 # Above it the numpy path's passes over the data cost more than its call overhead,
@@ -41,7 +45,7 @@ def tiered(compiled: Callable[[np.ndarray], object | None],
         _tiers.charge(time.perf_counter() - t0)
 
 
-def _radial(points: np.ndarray, cls, names: tuple[str, ...], **extra):
+def _radial(points: np.ndarray, make, names: tuple[str, ...], **extra):
     from . import _leastsq_kernels
 
     status, centre, resid, cov, iters, (has_cov, certified), info = (
@@ -51,18 +55,18 @@ def _radial(points: np.ndarray, cls, names: tuple[str, ...], **extra):
     radius, lo, hi, rms, cover, cond = info.tolist()
     if "normal" in extra:
         extra["arc_coverage"] = cover
-    return cls(
+    return make(
         method="least_squares",
         algorithm="gauss-newton",
         n_points=points.shape[0],
-        center=owned(centre),
+        center=centre,
         radius=radius,
         inner_radius=radius + lo,
         outer_radius=radius + hi,
         form_error=hi - lo,
-        deviations=owned(resid),
+        deviations=resid,
         rms=rms,
-        covariance=owned(cov) if has_cov else None,
+        covariance=cov if has_cov else None,
         parameter_names=names,
         condition_number=cond,
         iterations=iters,
@@ -73,12 +77,12 @@ def _radial(points: np.ndarray, cls, names: tuple[str, ...], **extra):
 
 def circle(points: np.ndarray) -> CircleFit | None:
     """Least-squares circle of (n, 2) points on the compiled kernel."""
-    return _radial(points, CircleFit, ("center_x", "center_y", "radius"), normal=None)
+    return _radial(points, _CIRCLE, ("center_x", "center_y", "radius"), normal=None)
 
 
 def sphere(points: np.ndarray) -> SphereFit | None:
     """Least-squares sphere on the compiled kernel."""
-    return _radial(points, SphereFit, ("center_x", "center_y", "center_z", "radius"))
+    return _radial(points, _SPHERE, ("center_x", "center_y", "center_z", "radius"))
 
 
 def plane(points: np.ndarray) -> PlaneFit | None:
@@ -90,16 +94,16 @@ def plane(points: np.ndarray) -> PlaneFit | None:
     if status:
         return None
     lo, hi, rms, cond = info.tolist()
-    return PlaneFit(
+    return _PLANE(
         method="least_squares",
         algorithm="principal axes (Gram matrix + Gauss-Newton correction)",
         n_points=points.shape[0],
-        point=owned(centroid),
-        normal=owned(normal),
+        point=centroid,
+        normal=normal,
         form_error=hi - lo,
-        deviations=owned(dev),
+        deviations=dev,
         rms=rms,
-        covariance=owned(cov) if has_cov else None,
+        covariance=cov if has_cov else None,
         parameter_names=("offset", "tilt_1", "tilt_2"),
         condition_number=cond,
         iterations=1,
