@@ -255,7 +255,8 @@ def main() -> None:
     kinds = kinds_table(rng)
     small, first = small_table(rng)
     mcc = mcc_table(rng)
-    mic = mic_table(np.random.default_rng(2026121))
+    # "bench_circles.py kinds" refreshes this section only, leaving the MIC one as it is.
+    mic = None if sys.argv[1:] == ["kinds"] else mic_table(np.random.default_rng(2026121))
     body = f"""## Circle evaluators: profile kinds, MIC, MCC, small calls (`bench_circles.py`)
 
 One run on {machine_line()}, BLAS and engeom pinned to one thread, load average {load:.1f} at the
@@ -297,7 +298,8 @@ Goal: no slower than twice engeom at every n.
 """
     print(body)
     write_section("minzone-kinds", body)
-    write_section("circles-mic", mic_section(mic, load))
+    if mic is not None:
+        write_section("circles-mic", mic_section(mic, load))
 
 
 if __name__ == "__main__":
