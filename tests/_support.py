@@ -36,11 +36,14 @@ def nist_reference(path: Path) -> dict[str, np.ndarray | float]:
 
 
 def loads_numba(code: str) -> bool:
-    """Whether running `code` in a fresh interpreter leaves numba imported."""
+    """Whether running `code` in a fresh interpreter, with gmpc's default choice of
+    compiled kernels (no GMPC_COMPILED setting), leaves numba imported."""
+    import os
     import subprocess
     import sys
 
     probe = code + "\nimport sys\nprint('numba' in sys.modules)\n"
+    env = {k: v for k, v in os.environ.items() if k != "GMPC_COMPILED"}
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         check=True)
+                         check=True, env=env)
     return out.stdout.strip() == "True"
