@@ -36,7 +36,7 @@ import numpy as np
 from ..errors import DegenerateGeometryError
 from ._circle_common import Plane, circle_result, dist, kasa_start
 from ._minzone_core import origin_in_hull
-from ._numerics import arc_coverage_about
+from ._numerics import COMPILED_FROM, arc_coverage_about
 from ._results import CircleFit
 
 __all__ = ["circle_maximum_inscribed"]
@@ -81,8 +81,14 @@ def _hull_candidates(q: np.ndarray, s: np.ndarray, k: int = 1024) -> np.ndarray:
 
     The farthest point from s in each of k angular sectors is a point of the set; the
     star-shaped polygon through them, in angular order, lies inside the hull, and a
-    point inside that polygon cannot be a hull vertex.
+    point inside that polygon cannot be a hull vertex. Compiled above COMPILED_FROM
+    points (`_inscribed_kernels.star_filter`, the same rule in two passes).
     """
+    if q.shape[0] > COMPILED_FROM and q.flags.c_contiguous:
+        from . import _inscribed_kernels
+
+        keep, applied = _inscribed_kernels.star_filter(q, float(s[0]), float(s[1]), k)
+        return np.flatnonzero(keep) if applied else np.arange(q.shape[0])
     d = q - s
     theta = np.arctan2(d[:, 1], d[:, 0])
     r = np.hypot(d[:, 0], d[:, 1])
@@ -296,17 +302,33 @@ def _disc_candidates(w: np.ndarray, c0: np.ndarray, rho: float):
     return cen, _near(cen, w)
 
 
+def _rim_arcs(k: int = 64) -> tuple[np.ndarray, float]:
+    return (np.arange(k) + 0.5) * (2.0 * math.pi / k), math.pi / k
+
+
+def _rim_open(w: np.ndarray, c0: np.ndarray, rho: float, level: float) -> bool:
+    """Whether G_W reaches `level` at an arc midpoint of the rim |x - c0| = rho.
+
+    Then no split of the arcs can bound the rim below it: the disc route cannot work
+    (a wide gap in the profile), and the hull route is taken at once.
+    """
+    mid, _ = _rim_arcs()
+    return bool((_near(c0 + rho * np.column_stack([np.cos(mid), np.sin(mid)]), w)
+                 >= level).any())
+
+
 def _rim_bounded(w: np.ndarray, c0: np.ndarray, rho: float, level: float) -> bool:
     """Whether G_W < level on the whole circle |x - c0| = rho, shown on arcs.
 
     G_W is 1-Lipschitz, so on an arc it is at most its value at the arc's midpoint
     plus the chord from that midpoint to an end; arcs whose bound fails are split.
     """
-    half = math.pi / 64
-    mid = (np.arange(64) + 0.5) * (2.0 * half)
+    mid, half = _rim_arcs()
     for _ in range(4):
-        x = c0 + rho * np.column_stack([np.cos(mid), np.sin(mid)])
-        fail = _near(x, w) + 2.0 * rho * math.sin(0.5 * half) >= level
+        near = _near(c0 + rho * np.column_stack([np.cos(mid), np.sin(mid)]), w)
+        if (near >= level).any():
+            return False
+        fail = near + 2.0 * rho * math.sin(0.5 * half) >= level
         if not fail.any():
             return True
         half /= 4.0
@@ -349,6 +371,8 @@ def _mic_interior(q: np.ndarray, tol: float, start: np.ndarray):
             rho_b = float(_near(better[None, :], w)[0])
             if rho_b >= rho_w:
                 centre, rho_w = better, rho_b
+        if passes == 1 and _rim_open(w, start, rho, rho_w):
+            return None
         d = dist(q, centre)
         inside = np.flatnonzero(d < rho_w - tol)
         settled = not inside.size

@@ -155,3 +155,20 @@ def test_small_mic_does_not_load_the_compiler():
         "    gmpc.fit_circle(p, method='maximum_inscribed')\n"
         "a = np.column_stack([np.cos(0.75 * t[:300]), np.sin(0.75 * t[:300])])\n"
         "gmpc.fit_circle(a, method='maximum_inscribed')")
+
+
+@pytest.mark.parametrize("arc_deg,n", [(190, 10_000), (270, 60_000), (360, 20_000),
+                                       (120, 8_000)])
+def test_compiled_hull_prefilter_matches_numpy_and_keeps_the_hull(arc_deg, n, monkeypatch):
+    from scipy.spatial import ConvexHull
+
+    rng = np.random.default_rng(1500 + arc_deg)
+    pts = ring(rng, n, noise=0.02, amp=0.05, arc=math.radians(arc_deg))
+    plane = Plane(pts)
+    start = kasa_start(plane.q)
+    compiled = _inscribed._hull_candidates(plane.q, start)
+    monkeypatch.setattr(_inscribed, "COMPILED_FROM", 10**9)
+    np.testing.assert_array_equal(compiled, _inscribed._hull_candidates(plane.q, start))
+    assert set(ConvexHull(plane.q).vertices.tolist()) <= set(compiled.tolist())
+    if arc_deg >= 190:  # the filter applies (no gap of a half-turn) and discards most
+        assert compiled.size < n // 10
