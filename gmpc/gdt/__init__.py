@@ -5,7 +5,8 @@
   inscribed cylinder of a hole, the minimum circumscribed one of a shaft) and the
   coordinate system of a datum reference frame; :func:`frame_from_datums`, the frame
   built from datums already established (the one frame builder: ``datum_frame`` and the
-  interpreters' alignments use it);
+  interpreters' alignments use it); :func:`width_datum`, the median plane of a tab's
+  two opposite faces;
 - :func:`parallelism`, :func:`perpendicularity`, :func:`angularity`: orientation;
 - :func:`position`, :func:`coaxiality`, :func:`concentricity`, :func:`symmetry`:
   location;
@@ -28,12 +29,14 @@ from ._orientation import angularity, parallelism, perpendicularity
 from ._position import PatternResult, position, position_pattern
 from ._profile import profile_line, profile_surface
 from ._results import Datum, DatumFeature, DatumFrame, ToleranceResult, Zone
+from ._width import width_datum
 
 __all__ = [
     "datum_feature",
     "datum_frame",
     "frame_from_datums",
     "datum",
+    "width_datum",
     "parallelism",
     "perpendicularity",
     "angularity",

@@ -10,7 +10,7 @@ from .._results import Contact
 from .._validation import as_points, check_option, check_positive
 from ..errors import InvalidInputError
 from ._axis import derived_axis
-from ._common import as_datum, tolerance_result, uncertainty_value
+from ._common import as_datum, tolerance_result, uncertainty_value, unit
 from ._results import Zone
 from ._zones import basis_for
 
@@ -132,21 +132,32 @@ def concentricity(points: Any, datum: Any, *, tolerance: float | None = None,
                        notes, uncertainty, coverage_factor, shape="circle")
 
 
-def symmetry(points: Any, datum: Any, *, opposite: Any, tolerance: float | None = None,
+def symmetry(points: Any, datum: Any, *, opposite: Any = None,
+             feature: str = "median_surface", axis: Any = None, tolerance: float | None = None,
              uncertainty: float | None = None, coverage_factor: float = 2.0):
-    """Symmetry of a slot's or tab's median surface about a datum plane (ISO 1101).
+    """Symmetry about a datum plane (ISO 1101): of a median surface or a circle's centre.
 
-    The median points are the midpoints of opposed pairs: ``points[i]`` on one face and
-    ``opposite[i]`` on the other. The value is the width of the two planes symmetric
-    about the datum plane that hold them: twice the largest distance from it.
+    With ``feature="median_surface"`` the median points are the midpoints of opposed
+    pairs: ``points[i]`` on one face and ``opposite[i]`` on the other. With
+    ``feature="circle"`` the derived point is the centre of the least-squares circle of
+    the points seen along `axis` (a bore's or boss's cross-section). The value is the
+    width of the two planes symmetric about the datum plane that hold the derived
+    points: twice the largest distance from it.
 
     Parameters
     ----------
-    points, opposite : (n, 3) array_like
-        The paired points of the two faces.
+    points : (n, 3) array_like
+        The points of one face (with `opposite`), or of one circle.
     datum : Datum
-        The datum plane (for example the median plane of a datum width feature, or a
-        datum plane of the frame).
+        The datum plane (for example the median plane of a width datum feature from
+        :func:`width_datum`, or a datum plane of the frame).
+    opposite : (n, 3) array_like, optional
+        For a median surface (required): the paired points of the other face.
+    feature : str
+        ``"median_surface"`` (default) or ``"circle"``.
+    axis : (3,) array_like, optional
+        For a circle (required): the normal of its plane (for example the primary
+        datum's direction, ``frame.A.direction``).
     tolerance, uncertainty, coverage_factor
         As for :func:`perpendicularity`.
 
@@ -158,13 +169,24 @@ def symmetry(points: Any, datum: Any, *, opposite: Any, tolerance: float | None 
     if datum.kind != "plane":
         raise InvalidInputError(f"symmetry needs a datum plane; datum {datum.label} is "
                                 "an axis.")
-    a = as_points(points, dims=(3,), min_points=1)
-    b = as_points(opposite, name="opposite", dims=(3,), min_points=1)
-    if a.shape != b.shape:
-        raise InvalidInputError(
-            f"opposite must pair each of the {a.shape[0]} points with one point of the "
-            f"other face, got {b.shape[0]}.")
-    mid = 0.5 * (a + b)
+    feature = check_option(feature, name="feature", choices=("median_surface", "circle"))
+    if feature == "circle":
+        mid, note = _circle_centre(points, opposite, axis)
+    else:
+        if axis is not None:
+            raise InvalidInputError("axis applies to feature='circle'; a median surface "
+                                    "is given by paired points (opposite=).")
+        if opposite is None:
+            raise InvalidInputError("opposite is required for a median surface: the "
+                                    "paired points of the other face.")
+        a = as_points(points, dims=(3,), min_points=1)
+        b = as_points(opposite, name="opposite", dims=(3,), min_points=1)
+        if a.shape != b.shape:
+            raise InvalidInputError(
+                f"opposite must pair each of the {a.shape[0]} points with one point of "
+                f"the other face, got {b.shape[0]}.")
+        mid = 0.5 * (a + b)
+        note = f"{a.shape[0]} median points, midpoints of the paired points"
     dev = (mid - datum.point) @ datum.direction
     k = int(np.argmax(np.abs(dev)))
     value = 2.0 * float(np.abs(dev[k]))
@@ -172,11 +194,30 @@ def symmetry(points: Any, datum: Any, *, opposite: Any, tolerance: float | None 
     zone = Zone(shape="two_planes", size=value, point=np.asarray(datum.point),
                 direction=np.asarray(datum.direction))
     return tolerance_result(
-        characteristic="symmetry", feature="median_surface", value=value, tolerance=tol,
+        characteristic="symmetry", feature=feature, value=value, tolerance=tol,
         zone=zone, deviations=dev,
         contacts=(Contact(index=k, role="outer", deviation=float(dev[k])),),
         datums=(datum.label,), certified=True,
-        algorithm="largest distance of the median points from the datum plane",
-        notes=(f"{a.shape[0]} median points, midpoints of the paired points",),
-        uncertainty=uncertainty_value(uncertainty),
+        algorithm="largest distance of the "
+                  f"{'centre' if feature == 'circle' else 'median points'} from the datum plane",
+        notes=(note,), uncertainty=uncertainty_value(uncertainty),
         coverage_factor=check_positive(coverage_factor, name="coverage_factor"))
+
+
+def _circle_centre(points: Any, opposite: Any, axis: Any) -> tuple[np.ndarray, str]:
+    """The least-squares centre of a circle's points seen along `axis`, as a (1, 3) row."""
+    from ..geometry import fit_circle
+
+    if opposite is not None:
+        raise InvalidInputError("opposite applies to a median surface; a circle's "
+                                "symmetry takes its own points only.")
+    if axis is None:
+        raise InvalidInputError("axis is required for feature='circle': the normal of the "
+                                "circle's plane, e.g. frame.A.direction.")
+    n = unit(axis, name="axis")
+    pts = as_points(points, dims=(3,), min_points=3, feature="circle")
+    u, v = basis_for(n)
+    c = pts.mean(axis=0)
+    fit = fit_circle(np.column_stack([(pts - c) @ u, (pts - c) @ v]))
+    centre = c + float(fit.center[0]) * u + float(fit.center[1]) * v
+    return centre[None, :], "the centre of the least-squares circle of the points"

@@ -35,7 +35,8 @@ NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9]{0,7}\Z")
 RESERVED_NAMES = {"TOP", "FORX", "FORY", "FORO", "ORIGIN", "XAXIS", "YAXIS", "ZAXIS", "PROBE",
              "LOOP"}
 FORM_KEYS = ("lobes", "defects", "roughness", "offset", "squareness", "taper", "tilt")
-TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity"),
+TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity",
+                         "symmetry"),
               "line": ("straightness", "parallelism", "perpendicularity", "angularity"),
               "plane": ("flatness",), "rectangle": ("diagonal", "angle")}
 FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness"}

@@ -1,7 +1,8 @@
 """GD&T callouts of a design's ``[[inspect]]`` entries: reading and checking them.
 
-A circle may carry ``position`` and ``concentricity`` (to another inspected circle on
-the same axis); a side-face line ``parallelism``,
+A circle may carry ``position``, ``concentricity`` (to another inspected circle on
+the same axis) and ``symmetry`` (about the median plane of two inspected lines on
+opposite faces); a side-face line ``parallelism``,
 ``perpendicularity`` and ``angularity``, each to another inspected line (see
 ``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
@@ -20,9 +21,17 @@ from ._design import Characteristic, InspectFeature
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
 ORIENTATION = ("parallelism", "perpendicularity", "angularity")
-CALLOUTS = ("position", "concentricity") + ORIENTATION
+CALLOUTS = ("position", "concentricity", "symmetry") + ORIENTATION
 # The basic angle (degrees) between two side faces: opposite faces are parallel.
 _OPPOSITE = {frozenset(("front", "back")), frozenset(("left", "right"))}
+
+
+def _two_lines(sub: Table, what: str) -> tuple[str, str]:
+    refs = sub.raw("datums")
+    if not (isinstance(refs, list) and len(refs) == 2
+            and all(isinstance(r, str) for r in refs)):
+        raise sub.fail("datums", f"must name {what}, got {refs!r}.")
+    return refs[0].upper(), refs[1].upper()
 
 
 def read_callout(t: Table, q: str, *, name: str, geometry: dict,
@@ -34,19 +43,20 @@ def read_callout(t: Table, q: str, *, name: str, geometry: dict,
     sub = t.table(q)
     tol = sub.real("tolerance", positive=True)
     if q == "position":
-        refs = sub.raw("datums")
-        if not (isinstance(refs, list) and len(refs) == 2
-                and all(isinstance(r, str) for r in refs)):
-            raise sub.fail("datums", "must name the two inspected side-face lines "
-                           f"that are the secondary and tertiary datums, got {refs!r}.")
+        refs = _two_lines(sub, "the two inspected side-face lines that are the secondary "
+                          "and tertiary datums")
         modifier = sub.choice("modifier", ("rfs", "mmc", "lmc"), default="rfs").upper()
         if modifier != "RFS" and (diameter is None or None in diameter):
             raise sub.fail("modifier", f"{modifier} takes its bonus from the circle's size: "
                            "give the circle a diameter tolerance with both limits.")
-        spec = {"datums": tuple(r.upper() for r in refs),
+        spec = {"datums": refs,
                 "modifier": None if modifier == "RFS" else modifier,
                 "size_limits": diameter if modifier != "RFS" else None}
         criterion = "least_squares"
+    elif q == "symmetry":
+        spec = {"datums": _two_lines(sub, "the two inspected lines on opposite side faces "
+                                          "whose median plane is the datum")}
+        criterion = "least_squares"  # the least-squares centre, as for concentricity
     else:
         ref = sub.string("datum")
         angle = None
@@ -89,6 +99,25 @@ def _check_coaxial(t: Table, f: InspectFeature, ref: str, features: dict) -> Non
                       "needs two circles on one axis.", key=key)
 
 
+def _check_width(t: Table, f: InspectFeature, refs: tuple[str, str], features: dict) -> None:
+    """Symmetry's datums: two lines on opposite faces whose median plane holds the centre."""
+    key = f"{t.where('symmetry')}.datums"
+    a, b = (_check_line(t, key, r, features) for r in refs)
+    if frozenset((a.face, b.face)) not in _OPPOSITE:
+        raise t.error(f"must name lines on two opposite faces (front and back, or left and "
+                      f"right), got {refs[0]} on the {a.face} face and {refs[1]} on the "
+                      f"{b.face} face.", key=key)
+    # The median plane of the design's faces: y = W/2 (front, back) or x = L/2.
+    along = 1 if a.face in ("front", "back") else 0
+    mid = 0.5 * float(a.geometry["width" if along else "length"])
+    at = float(np.asarray(f.geometry["center"], dtype=float)[along])
+    if abs(at - mid) > 1e-9 * max(1.0, mid):
+        raise t.error(f"names {refs[0]} and {refs[1]}, whose median plane is at "
+                      f"{'xy'[along]} = {mid:g}, but {f.name!r} is centred at "
+                      f"{'xy'[along]} = {at:g}: symmetry needs a circle the design "
+                      "centres on the median plane.", key=key)
+
+
 def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
@@ -96,6 +125,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "concentricity":
                 _check_coaxial(t, f, spec["datum"], features)
+                continue
+            if q == "symmetry":
+                _check_width(t, f, spec["datums"], features)
                 continue
             if q == "position":
                 key = f"{t.where(q)}.datums"

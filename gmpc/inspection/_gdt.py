@@ -9,6 +9,10 @@ square to A, then tertiary C). Two kinds of callout refer to it:
   least-squares centre, a circular zone; RFS, or MMC/LMC with the bonus from the
   circle's mating or minimum-material size and its diameter limits) against its basic
   centre, the design's centre expressed in the nominal frame of the same faces;
+- a circle's ``symmetry = { tolerance, datums = [F, G] }`` locates its centre about the
+  median plane of two lines on opposite faces (:func:`gmpc.gdt.width_datum`: the pair
+  of parallel planes square to A at the least separation holding both lines, ISO
+  5459's association of a tab): twice the distance of the least-squares centre from it;
 - a line's ``parallelism``, ``perpendicularity`` or ``angularity = { tolerance, datum }``
   orients its line elements: the width of the two planes perpendicular to A (the
   section's plane) at the basic angle to the datum line B.
@@ -91,6 +95,9 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
             if q == "position":
                 out[f"{f.name}.{q}"] = _position(design, f, spec, points, edge_frames)
                 continue
+            if q == "symmetry":
+                out[f"{f.name}.{q}"] = _symmetry(design, f, spec, points, edge_frames)
+                continue
             frame = _frame(design, (spec["datum"],), points, edge_frames)
             if q == "concentricity":
                 res = gdt.concentricity(_lift(points[f.name]), frame.B)
@@ -118,3 +125,17 @@ def _position(design, f, spec: dict, points: dict, edge_frames: Callable) -> flo
                    modifier=spec["modifier"], size_limits=spec["size_limits"])
     # allowed = tolerance + bonus: the value less the bonus is judged against `tol`.
     return float(res.value) - (float(res.allowed) - tol)
+
+
+def _symmetry(design, f, spec: dict, points: dict, edge_frames: Callable) -> float:
+    from ..gdt import symmetry, width_datum
+
+    first, second = spec["datums"]
+    face = next(g for g in design.inspect if g.name == first)
+    normal = edge_frames(face.geometry["length"], face.geometry["width"])[face.face][1]
+    primary = _frame(design, (), points, edge_frames).A
+    median = width_datum(_lift(points[first]), _lift(points[second]), label="B",
+                         primary=primary, outward=[normal[0], normal[1], 0.0])
+    res = symmetry(_lift(points[f.name]), median, feature="circle",
+                   axis=primary.direction)
+    return float(res.value)

@@ -42,7 +42,7 @@ def test_a_missing_tolerance_is_named():
     d = quick_dict()
     del d["inspect"][0]["roundness"], d["inspect"][0]["diameter"]
     _error(d, "inspect[0]", "a circle needs a tolerance: give roundness, diameter, "
-           "position or concentricity.")
+           "position, concentricity or symmetry.")
 
 
 def test_a_defect_needs_the_form_tolerance_it_spoils():

@@ -148,7 +148,8 @@ def _callouts_plan():
 def test_plan_gives_the_callouts_uncertainty_and_limits():
     plan = _callouts_plan()
     uppers = {"LEFT.perpendicularity": 0.004, "BACK.parallelism": 0.004,
-              "BORE.position": 0.008, "CBORE.concentricity": 0.008}
+              "BORE.position": 0.008, "CBORE.concentricity": 0.008,
+              "CBORE.symmetry": 0.006}
     for name, upper in uppers.items():
         c = plan.characteristic(name)
         assert c.upper == pytest.approx(upper)
@@ -163,7 +164,7 @@ def test_lot_decides_the_callouts():
     assert inspected
     for p in inspected:
         for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position",
-                     "CBORE.concentricity"):
+                     "CBORE.concentricity", "CBORE.symmetry"):
             c = plan.characteristic(name)
             # The measured value is within a few U of the truth (8 points per side).
             assert abs(p.values[name] - p.truth[name]) < 3 * c.expanded_uncertainty
@@ -239,10 +240,31 @@ def _both(*edits):
      "give concentricity, the location of its centre (ISO 1101)."),
     (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
      "inspect[0].perpendicularity: applies to a line, not to a circle (a circle takes "
-     "roundness, diameter, position or concentricity)."),
+     "roundness, diameter, position, concentricity or symmetry)."),
     (_set(2, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
      "inspect[2].position: applies to a circle, not to a line (a line takes "
      "straightness, parallelism, perpendicularity or angularity)."),
+    (_set(1, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "LEFT"]}),
+     "inspect[1].symmetry.datums: must name lines on two opposite faces (front and back, "
+     "or left and right), got FRONT on the front face and LEFT on the left face."),
+    (_set(1, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "front"]}),
+     "inspect[1].symmetry.datums: must name lines on two opposite faces (front and back, "
+     "or left and right), got FRONT on the front face and FRONT on the front face."),
+    (_set(1, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "BORE"]}),
+     "inspect[1].symmetry.datums: names 'BORE', which is not an inspected line (the "
+     "lines: LEFT, FRONT, BACK)."),
+    (_set(1, "symmetry", {"tolerance": 0.006, "datums": "FRONT"}),
+     "inspect[1].symmetry.datums: must name the two inspected lines on opposite side "
+     "faces whose median plane is the datum, got 'FRONT'."),
+    (_set(1, "symmetry", {"tolerance": 0.006, "datum": "FRONT"}),
+     "inspect[1].symmetry.datums: is required but missing."),
+    (_both(_set(1, "concentricity", None),
+           lambda d: d["features"][2].update(center=[3.0, 3.25])),
+     "inspect[1].symmetry.datums: names FRONT and BACK, whose median plane is at y = 3, "
+     "but 'CBORE' is centred at y = 3.25: symmetry needs a circle the design centres on "
+     "the median plane."),
+    (_set(2, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "BACK"]}),
+     "inspect[2].symmetry: applies to a circle, not to a line (a line takes "),
     (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
                           "modifier": "MAX"}),
      "inspect[0].position.modifier: must be one of 'rfs', 'mmc', 'lmc', got 'MAX'."),
@@ -294,3 +316,25 @@ def test_concentricity_of_a_counterbore_to_the_bore():
             {"order": 3, "amplitude": 0.0005, "phase": 10.0}]
     assert _truth(_callouts(lobed))["CBORE.concentricity"] == pytest.approx(0.010,
                                                                             abs=1e-9)
+
+
+@pytest.mark.parametrize("surfaces, value", [
+    # The counterbore bored 0.01 off the mid-plane y = 3 of the square front and back.
+    ({"cbore": {"y": 0.01}}, 0.02),
+    # The front moved out by 0.002 moves the median plane to y = 2.999: 2 x 0.011.
+    ({"cbore": {"y": 0.01}, "plate.front": {"offset": 0.002}}, 0.022),
+    # Along x the counterbore may move freely: the datum is the front/back mid-plane.
+    ({"cbore": {"x": 0.01}}, 0.0),
+    # The front turned by 0.02 degree about its centre (3, 0), the back square: the
+    # narrowest pair lies along the front and reaches the back's far corner, 6 cos +
+    # 3 sin apart; the counterbore at (3, 3) is 3 cos from the front, so 1.5 sin off
+    # the median plane: symmetry 3 sin(0.02 degree).
+    ({"plate.front": {"squareness": 0.02}}, 3 * np.sin(np.radians(0.02))),
+])
+def test_symmetry_of_the_counterbore_about_front_and_back(surfaces, value):
+    def edit(d):
+        _sides()(d)
+        d["process"]["surfaces"]["cbore"] = {}
+        for k, v in surfaces.items():
+            d["process"]["surfaces"][k].update(v)
+    assert _truth(_callouts(edit))["CBORE.symmetry"] == pytest.approx(value, abs=1e-9)
