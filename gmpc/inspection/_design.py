@@ -37,7 +37,8 @@ RESERVED_NAMES = {"TOP", "FORX", "FORY", "FORO", "ORIGIN", "XAXIS", "YAXIS", "ZA
 FORM_KEYS = ("lobes", "defects", "roughness", "offset", "squareness", "taper", "tilt")
 TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity",
                          "symmetry"),
-              "line": ("straightness", "parallelism", "perpendicularity", "angularity"),
+              "line": ("straightness", "parallelism", "perpendicularity", "angularity",
+                       "profile"),
               "plane": ("flatness",), "rectangle": ("diagonal", "angle")}
 FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness"}
 MM_PER_INCH = 25.4

@@ -3,7 +3,8 @@
 A circle may carry ``position``, ``concentricity`` (to another inspected circle on
 the same axis) and ``symmetry`` (about the median plane of two inspected lines on
 opposite faces); a side-face line ``parallelism``,
-``perpendicularity`` and ``angularity``, each to another inspected line (see
+``perpendicularity`` and ``angularity``, each to another inspected line, and ``profile``
+to one or two of them (see
 ``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
 :mod:`._gdt` evaluates; the datum names are checked once every entry is read.
@@ -21,7 +22,7 @@ from ._design import Characteristic, InspectFeature
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
 ORIENTATION = ("parallelism", "perpendicularity", "angularity")
-CALLOUTS = ("position", "concentricity", "symmetry") + ORIENTATION
+CALLOUTS = ("position", "concentricity", "symmetry", "profile") + ORIENTATION
 # The basic angle (degrees) between two side faces: opposite faces are parallel.
 _OPPOSITE = {frozenset(("front", "back")), frozenset(("left", "right"))}
 
@@ -57,6 +58,17 @@ def read_callout(t: Table, q: str, *, name: str, geometry: dict,
         spec = {"datums": _two_lines(sub, "the two inspected lines on opposite side faces "
                                           "whose median plane is the datum")}
         criterion = "least_squares"  # the least-squares centre, as for concentricity
+    elif q == "profile":
+        if not sub.has("datums"):
+            raise sub.error("a profile without datums is the line's form alone: give "
+                            "straightness, or name the datum lines in datums.", key=sub.key)
+        refs = sub.raw("datums")
+        if not (isinstance(refs, list) and len(refs) in (1, 2)
+                and all(isinstance(r, str) for r in refs)):
+            raise sub.fail("datums", "must name one or two inspected side-face lines "
+                           f"(the secondary and tertiary datums), got {refs!r}.")
+        spec = {"datums": tuple(r.upper() for r in refs)}
+        criterion = "fixed_zone"  # the zone sits on the nominal; nothing is fitted
     else:
         ref = sub.string("datum")
         angle = None
@@ -118,6 +130,24 @@ def _check_width(t: Table, f: InspectFeature, refs: tuple[str, str], features: d
                       "centres on the median plane.", key=key)
 
 
+def _check_profile(t: Table, f: InspectFeature, refs: tuple[str, ...],
+                   features: dict) -> None:
+    """Profile's datums: they must fix the line's location, so one is the opposite face."""
+    key = f"{t.where('profile')}.datums"
+    if f.name in refs:
+        raise t.error(f"names the toleranced line {f.name!r} itself; the datums are other "
+                      "inspected lines.", key=key)
+    faces = [_check_line(t, key, r, features).face for r in refs]
+    opposite = [frozenset((f.face, g)) in _OPPOSITE for g in faces]
+    if not any(opposite):
+        raise t.error(f"must name the line on the face opposite the {f.face} face: a "
+                      f"datum on an adjacent face ({', '.join(faces)}) leaves the line's "
+                      "location free (its orientation is perpendicularity).", key=key)
+    if len(refs) == 2 and all(opposite):
+        raise t.error(f"names {refs[0]} and {refs[1]}, both on the opposite face; the "
+                      "second datum is a line on an adjacent face.", key=key)
+
+
 def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
@@ -128,6 +158,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
                 continue
             if q == "symmetry":
                 _check_width(t, f, spec["datums"], features)
+                continue
+            if q == "profile":
+                _check_profile(t, f, spec["datums"], features)
                 continue
             if q == "position":
                 key = f"{t.where(q)}.datums"

@@ -15,7 +15,12 @@ square to A, then tertiary C). Two kinds of callout refer to it:
   5459's association of a tab): twice the distance of the least-squares centre from it;
 - a line's ``parallelism``, ``perpendicularity`` or ``angularity = { tolerance, datum }``
   orients its line elements: the width of the two planes perpendicular to A (the
-  section's plane) at the basic angle to the datum line B.
+  section's plane) at the basic angle to the datum line B;
+- a line's ``profile = { tolerance, datums = [B] or [B, C] }`` bounds location,
+  orientation and form at once: :func:`gmpc.gdt.profile_line` of its points against
+  the face's design plane, placed in the frame A|B(|C) by the nominal faces, with the
+  zone fixed on it (one datum is the opposite face, so the frame fixes the line's
+  location; the translation it leaves free runs along the line).
 
 The same function gives the measured value (from the probed points) and the true one
 (from the part's dense true profile), so the plan's uncertainty study and the lot's
@@ -98,6 +103,9 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
             if q == "symmetry":
                 out[f"{f.name}.{q}"] = _symmetry(design, f, spec, points, edge_frames)
                 continue
+            if q == "profile":
+                out[f"{f.name}.{q}"] = _profile(design, f, spec, points, edge_frames)
+                continue
             frame = _frame(design, (spec["datum"],), points, edge_frames)
             if q == "concentricity":
                 res = gdt.concentricity(_lift(points[f.name]), frame.B)
@@ -110,12 +118,17 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
     return out
 
 
+def _true_frame(design, datums, edge_frames: Callable):
+    """The frame of the design's own (nominal) faces: where the basic geometry lies."""
+    nominal_lines = {n: _nominal_line(design, n, edge_frames) for n in datums}
+    return _frame(design, datums, nominal_lines, edge_frames)
+
+
 def _position(design, f, spec: dict, points: dict, edge_frames: Callable) -> float:
     from ..gdt import position
 
     datums = spec["datums"]
-    nominal_lines = {n: _nominal_line(design, n, edge_frames) for n in datums}
-    true_frame = _frame(design, datums, nominal_lines, edge_frames)
+    true_frame = _true_frame(design, datums, edge_frames)
     centre = np.append(np.asarray(f.geometry["center"], dtype=float)[:2], 0.0)
     basic = true_frame.to_frame(centre)[:2]
     frame = _frame(design, datums, points, edge_frames)
@@ -138,4 +151,19 @@ def _symmetry(design, f, spec: dict, points: dict, edge_frames: Callable) -> flo
                          primary=primary, outward=[normal[0], normal[1], 0.0])
     res = symmetry(_lift(points[f.name]), median, feature="circle",
                    axis=primary.direction)
+    return float(res.value)
+
+
+def _profile(design, f, spec: dict, points: dict, edge_frames: Callable) -> float:
+    from ..gdt import NominalPlane, profile_line
+
+    g = f.geometry
+    centre, normal = edge_frames(g["length"], g["width"])[f.face][:2]
+    true_frame = _true_frame(design, spec["datums"], edge_frames)
+    # The face's design plane and the section's normal (A's), in frame coordinates.
+    nominal = NominalPlane(true_frame.to_frame(np.append(centre, 0.0)),
+                           true_frame.rotation @ np.array([normal[0], normal[1], 0.0]))
+    section = true_frame.rotation @ np.array([0.0, 0.0, 1.0])
+    frame = _frame(design, spec["datums"], points, edge_frames)
+    res = profile_line(_lift(points[f.name]), nominal, section_normal=section, frame=frame)
     return float(res.value)

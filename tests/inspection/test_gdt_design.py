@@ -149,7 +149,7 @@ def test_plan_gives_the_callouts_uncertainty_and_limits():
     plan = _callouts_plan()
     uppers = {"LEFT.perpendicularity": 0.004, "BACK.parallelism": 0.004,
               "BORE.position": 0.008, "CBORE.concentricity": 0.008,
-              "CBORE.symmetry": 0.006}
+              "CBORE.symmetry": 0.006, "BACK.profile": 0.012}
     for name, upper in uppers.items():
         c = plan.characteristic(name)
         assert c.upper == pytest.approx(upper)
@@ -164,7 +164,7 @@ def test_lot_decides_the_callouts():
     assert inspected
     for p in inspected:
         for name in ("LEFT.perpendicularity", "BACK.parallelism", "BORE.position",
-                     "CBORE.concentricity", "CBORE.symmetry"):
+                     "CBORE.concentricity", "CBORE.symmetry", "BACK.profile"):
             c = plan.characteristic(name)
             # The measured value is within a few U of the truth (8 points per side).
             assert abs(p.values[name] - p.truth[name]) < 3 * c.expanded_uncertainty
@@ -184,6 +184,29 @@ def test_lot_decides_the_callouts():
         assert p.truth["LEFT.perpendicularity"] == pytest.approx(
             6 * np.tan(np.radians(0.05)), abs=1e-9)
         assert not p.accepted and "LEFT.perpendicularity" in p.failed
+    assert lot.decision == "reject"
+
+
+def test_lot_rejects_a_counterbore_off_centre_and_a_back_out_of_place():
+    # On every part the back side is cut 0.012 outside its design place (profile
+    # about 2 x 0.012 = 0.024, the front's offset changing it by about 0.003), which
+    # moves the front/back median plane 0.006 back, and the counterbore is bored 0.008
+    # towards the front (symmetry about 2 x 0.014 = 0.028): both far beyond their
+    # tolerances, 0.006 and 0.012, and their U.
+    def edit(d):
+        d["process"]["surfaces"]["cbore"]["y"] = {"value": -0.008, "sigma": 0.0005}
+        d["process"]["surfaces"]["plate.back"]["offset"] = {"value": 0.012,
+                                                            "sigma": 0.0015}
+    plan = plan_inspection(_callouts(edit), runs=20)
+    lot = inspect_lot(plan, lot_size=5, seed=3)
+    inspected = [p for p in lot.parts if p.inspected]
+    assert inspected
+    for p in inspected:
+        for name in ("CBORE.symmetry", "BACK.profile"):
+            c = plan.characteristic(name)
+            assert p.truth[name] > c.upper + 2 * c.expanded_uncertainty
+            assert name in p.failed
+        assert not p.accepted
     assert lot.decision == "reject"
 
 
@@ -243,7 +266,7 @@ def _both(*edits):
      "roundness, diameter, position, concentricity or symmetry)."),
     (_set(2, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
      "inspect[2].position: applies to a circle, not to a line (a line takes "
-     "straightness, parallelism, perpendicularity or angularity)."),
+     "straightness, parallelism, perpendicularity, angularity or profile)."),
     (_set(1, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "LEFT"]}),
      "inspect[1].symmetry.datums: must name lines on two opposite faces (front and back, "
      "or left and right), got FRONT on the front face and LEFT on the left face."),
@@ -265,6 +288,25 @@ def _both(*edits):
      "the median plane."),
     (_set(2, "symmetry", {"tolerance": 0.006, "datums": ["FRONT", "BACK"]}),
      "inspect[2].symmetry: applies to a circle, not to a line (a line takes "),
+    (_set(4, "profile", {"tolerance": 0.012}),
+     "inspect[4].profile: a profile without datums is the line's form alone: give "
+     "straightness, or name the datum lines in datums."),
+    (_set(4, "profile", {"tolerance": 0.012, "datums": ["LEFT"]}),
+     "inspect[4].profile.datums: must name the line on the face opposite the back face: "
+     "a datum on an adjacent face (left) leaves the line's location free (its "
+     "orientation is perpendicularity)."),
+    (_set(4, "profile", {"tolerance": 0.012, "datums": ["FRONT", "FRONT"]}),
+     "inspect[4].profile.datums: names FRONT and FRONT, both on the opposite face; the "
+     "second datum is a line on an adjacent face."),
+    (_set(4, "profile", {"tolerance": 0.012, "datums": ["BACK"]}),
+     "inspect[4].profile.datums: names the toleranced line 'BACK' itself"),
+    (_set(4, "profile", {"tolerance": 0.012, "datums": ["FRONT", "CBORE"]}),
+     "inspect[4].profile.datums: names 'CBORE', which is not an inspected line"),
+    (_set(4, "profile", {"tolerance": 0.012, "datums": ["FRONT", "LEFT", "BORE"]}),
+     "inspect[4].profile.datums: must name one or two inspected side-face lines (the "
+     "secondary and tertiary datums), got ['FRONT', 'LEFT', 'BORE']."),
+    (_set(1, "profile", {"tolerance": 0.012, "datums": ["FRONT"]}),
+     "inspect[1].profile: applies to a line, not to a circle (a circle takes "),
     (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
                           "modifier": "MAX"}),
      "inspect[0].position.modifier: must be one of 'rfs', 'mmc', 'lmc', got 'MAX'."),
@@ -338,3 +380,34 @@ def test_symmetry_of_the_counterbore_about_front_and_back(surfaces, value):
         for k, v in surfaces.items():
             d["process"]["surfaces"][k].update(v)
     assert _truth(_callouts(edit))["CBORE.symmetry"] == pytest.approx(value, abs=1e-9)
+
+
+_THETA = np.radians(0.02)
+
+
+@pytest.mark.parametrize("surfaces, value", [
+    # The back moved out by 0.005 on a square plate: 6.005 from the front (B), 0.005
+    # off its design place everywhere: a zone of 0.010.
+    ({"plate.back": {"offset": 0.005}}, 0.010),
+    # Moved out along its own normal, then turned by 0.02 degree about its centre: the
+    # face's ends (x = 0 and 6 in) are 0.005 / cos + 3 tan off the design plane.
+    ({"plate.back": {"offset": 0.005, "squareness": 0.02}},
+     2 * (0.005 / np.cos(_THETA) + 3 * np.tan(_THETA))),
+    # The front (the datum) moved out by 0.002: the back is 6.002 from it.
+    ({"plate.front": {"offset": 0.002}}, 0.004),
+    # The front (B) turned by 0.02 degree about its centre (3, 0): the frame turns with
+    # it. The square back's point at x is 6 cos - (x - 3) sin from the front's line,
+    # so its ends are 6 (1 - cos) + 3 sin and 6 (1 - cos) - 3 sin inside the design
+    # plane 6 from B: a zone of 2 (3 sin + 6 (1 - cos)).
+    ({"plate.front": {"squareness": 0.02}},
+     2 * (3 * np.sin(_THETA) + 6 * (1 - np.cos(_THETA)))),
+    # A left side (C) moved out shifts the frame along the back: a straight line's
+    # zone does not change.
+    ({"plate.left": {"offset": 0.003}, "plate.back": {"offset": 0.005}}, 0.010),
+])
+def test_profile_of_the_back_to_front_and_left(surfaces, value):
+    def edit(d):
+        _sides()(d)
+        for k, v in surfaces.items():
+            d["process"]["surfaces"][k].update(v)
+    assert _truth(_callouts(edit))["BACK.profile"] == pytest.approx(value, abs=1e-9)
