@@ -462,6 +462,33 @@ def _mic_in_hull(q: np.ndarray, tol: float, start: np.ndarray):
     return centre, d, contacts, passes, certified, notes
 
 
+_MAX_TIES = 16
+
+
+def _defining_contacts(q: np.ndarray, c: np.ndarray, contacts: np.ndarray):
+    """Three contacts that surround the centre when many tie (a noise-free circle).
+
+    Every point of a noise-free circle touches the MIC to rounding; listing them all
+    would cost one Contact per point (seconds at 1e6) and say nothing more than three
+    that surround the centre, which already prove the circle is the largest there.
+    Returns (contacts, note); the contacts unchanged, and no note, otherwise.
+    """
+    if contacts.size <= _MAX_TIES:
+        return contacts, ""
+    ang = np.arctan2(q[contacts, 1] - c[1], q[contacts, 0] - c[0])
+    order = np.argsort(ang)
+    gaps = np.diff(ang[order], append=ang[order[0]] + 2.0 * math.pi)
+    # Start after the largest angular gap, so an arc runs from one end to the other.
+    seq = contacts[np.roll(order, -(int(np.argmax(gaps)) + 1))]
+    m = seq.size - 1
+    for picks in ((0, m // 3, (2 * m) // 3), (0, m // 2, m)):
+        chosen = seq[list(picks)]
+        if _surrounds(q[chosen], c):
+            return chosen, (f"{contacts.size} points touch the circle to rounding; the "
+                            "contacts listed are three of them that surround its centre")
+    return contacts, ""
+
+
 def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
     """The largest circle with no point inside, centred in the region the profile bounds."""
     plane = Plane(points)
@@ -476,6 +503,9 @@ def circle_maximum_inscribed(points: np.ndarray) -> CircleFit:
         centre, d, contacts, passes, certified, notes = _mic_in_hull(q, tol, start)
         algorithm = ("largest empty circle in the hull, on a working set checked against "
                      "all points")
+    contacts, tie_note = _defining_contacts(q, centre, contacts)
+    if tie_note:
+        notes = [*notes, tie_note]
     return circle_result(plane, centre, [(int(i), "inner") for i in contacts],
                          method="maximum_inscribed", kind="mic", algorithm=algorithm,
                          iterations=passes, certified=certified, notes=notes, dist=d)
