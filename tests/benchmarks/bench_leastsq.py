@@ -77,13 +77,19 @@ def _circle_peers():
     return peers
 
 
+# The peer tables time gmpc in its steady state: fits of up to 4096 points on the
+# compiled tier (the tier table below compares the two tiers and first calls).
 def _gm_circle(p):
-    f = gmpc.fit_circle(p)
+    from tests.benchmarks._small_calls import on_tier
+
+    f = on_tier("compiled", lambda: gmpc.fit_circle(p))()
     return f.center, f.radius
 
 
 def _gm_plane(p):
-    f = gmpc.fit_plane(p)
+    from tests.benchmarks._small_calls import on_tier
+
+    f = on_tier("compiled", lambda: gmpc.fit_plane(p))()
     return f.point, f.normal
 
 
