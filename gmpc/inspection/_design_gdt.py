@@ -140,9 +140,9 @@ def _check_profile(t: Table, f: InspectFeature, refs: tuple[str, ...],
     faces = [_check_line(t, key, r, features).face for r in refs]
     opposite = [frozenset((f.face, g)) in _OPPOSITE for g in faces]
     if not any(opposite):
-        raise t.error(f"must name the line on the face opposite the {f.face} face: a "
-                      f"datum on an adjacent face ({', '.join(faces)}) leaves the line's "
-                      "location free (its orientation is perpendicularity).", key=key)
+        got = ", ".join(f"{r} on the {g} face" for r, g in zip(refs, faces, strict=True))
+        raise t.error(f"must name a line on the face opposite the {f.face} face, got "
+                      f"{got}: without it the line's location is free.", key=key)
     if len(refs) == 2 and all(opposite):
         raise t.error(f"names {refs[0]} and {refs[1]}, both on the opposite face; the "
                       "second datum is a line on an adjacent face.", key=key)

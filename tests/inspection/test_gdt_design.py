@@ -292,9 +292,8 @@ def _both(*edits):
      "inspect[4].profile: a profile without datums is the line's form alone: give "
      "straightness, or name the datum lines in datums."),
     (_set(4, "profile", {"tolerance": 0.012, "datums": ["LEFT"]}),
-     "inspect[4].profile.datums: must name the line on the face opposite the back face: "
-     "a datum on an adjacent face (left) leaves the line's location free (its "
-     "orientation is perpendicularity)."),
+     "inspect[4].profile.datums: must name a line on the face opposite the back face, "
+     "got LEFT on the left face: without it the line's location is free."),
     (_set(4, "profile", {"tolerance": 0.012, "datums": ["FRONT", "FRONT"]}),
      "inspect[4].profile.datums: names FRONT and FRONT, both on the opposite face; the "
      "second datum is a line on an adjacent face."),
