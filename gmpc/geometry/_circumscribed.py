@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .._results import Contact, owned
+from .._results import Contact, taking_ownership
 from ..errors import ConvergenceError, DegenerateGeometryError
 from ._circle_common import FLAT, Plane, circle_result, kasa_start
 from ._minzone_core import fast_axes, rounding_tol
@@ -15,6 +15,13 @@ from ._results import CircleFit, SphereFit
 
 __all__ = ["circle_minimum_circumscribed", "sphere_minimum_circumscribed", "min_ball",
            "smallest_ball"]
+
+
+# Constructors that take ownership of freshly computed arrays: a call of 1000 points
+# spends microseconds, and the dataclass constructors cost about 6 us per result.
+_CIRCLE = taking_ownership(CircleFit)
+_SPHERE = taking_ownership(SphereFit)
+_CONTACT = taking_ownership(Contact)
 
 
 def _kernels():
@@ -71,14 +78,14 @@ def _circle_2d(points: np.ndarray) -> CircleFit | None:
     # Coverage about the circle through the points (algebraic fit), not about the
     # circumscribed centre, which always sees an arc's chord as a diameter.
     chord = arc.chord_cover(points[:, 0], points[:, 1], kx, ky)
-    return CircleFit(
+    return _CIRCLE(
         method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
-        center=owned(np.array([cx, cy])), radius=r_out, inner_radius=r_in, outer_radius=r_out,
-        normal=None, form_error=r_out - r_in, deviations=owned(dev), rms=rms,
+        center=np.array([cx, cy]), radius=r_out, inner_radius=r_in, outer_radius=r_out,
+        normal=None, form_error=r_out - r_in, deviations=dev, rms=rms,
         arc_coverage=cover,
         covariance=None, parameter_names=("center_x", "center_y", "radius"),
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
-        contacts=tuple(Contact(index=i, role="outer", deviation=float(dev[i]))
+        contacts=tuple(_CONTACT(index=i, role="outer", deviation=float(dev[i]))
                        for i in (s0, s1, s2) if i >= 0),
         notes=_notes(certified, () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)))
 
@@ -152,12 +159,12 @@ def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:
 
 def _sphere_result(centre, dev, rms, r_in, r_out, support, passes, certified, notes):
     n = dev.shape[0]
-    return SphereFit(
+    return _SPHERE(
         method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
-        center=owned(centre), radius=r_out, inner_radius=r_in, outer_radius=r_out,
-        form_error=r_out - r_in, deviations=owned(dev), rms=rms, covariance=None,
+        center=centre, radius=r_out, inner_radius=r_in, outer_radius=r_out,
+        form_error=r_out - r_in, deviations=dev, rms=rms, covariance=None,
         parameter_names=("center_x", "center_y", "center_z", "radius"),
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
-        contacts=tuple(Contact(index=int(i), role="outer", deviation=float(dev[i]))
+        contacts=tuple(_CONTACT(index=int(i), role="outer", deviation=float(dev[i]))
                        for i in support),
         notes=_notes(certified, notes))
