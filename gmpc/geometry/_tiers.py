@@ -31,12 +31,40 @@ __all__ = ["use_compiled", "charge", "mode"]
 # 0.07-0.08 s. Set to the typical figures, not the worst, as the rule needs.
 SWITCH_COST_FRESH = 0.8
 SWITCH_COST_LOADED = 0.1
+# Before the kernels were ever compiled on this install (no numba cache index for them
+# yet) the switch compiles them: 15 s for the circle and sphere kernels and 3.4 s for
+# the plane's on the same machine. Charging the warm figure then would make the first
+# lot simulation on a fresh install pay 20 times its budget.
+SWITCH_COST_COLD = 19.0
+_KERNELS = "_leastsq_kernels"
 
 _MODES = ("auto", "always", "never")
 
 _mode: str | None = None
 _spent = 0.0  # seconds spent in small numpy fits so far
 _switched = False
+_warm: bool | None = None
+
+
+def _cache_is_warm() -> bool:
+    """Whether numba's disk cache already holds the small-fit kernels (no compile due).
+
+    Looked up once, without importing numba: the index files numba writes next to the
+    source (``__pycache__``) or under ``NUMBA_CACHE_DIR``. Not finding them only makes
+    the switch wait longer, so a cache elsewhere is safely taken for a cold one.
+    """
+    global _warm
+    if _warm is None:
+        from pathlib import Path
+
+        pattern = f"{_KERNELS}.*.nbi"
+        here = Path(__file__).resolve().parent / "__pycache__"
+        found = any(here.glob(pattern))
+        custom = os.environ.get("NUMBA_CACHE_DIR")
+        if not found and custom:
+            found = any(Path(custom).rglob(pattern))
+        _warm = found
+    return _warm
 
 
 def mode() -> str:
@@ -64,6 +92,9 @@ def use_compiled() -> bool:
     if m == "auto":
         cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
         if _spent < cost:
+            return False
+        # Looked at only once the warm budget is spent: a compile still due costs more.
+        if _spent < SWITCH_COST_COLD and not _cache_is_warm():
             return False
     _switched = True
     return True

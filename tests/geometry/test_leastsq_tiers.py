@@ -163,7 +163,7 @@ def test_degenerate_input_raises_the_same_on_the_compiled_tier(tier):
 _SWITCH_SCRIPT = """
 import sys, numpy as np, gmpc
 from gmpc.geometry import _tiers
-_tiers.SWITCH_COST_FRESH = 0.05
+_tiers.SWITCH_COST_FRESH = _tiers.SWITCH_COST_COLD = 0.05
 rng = np.random.default_rng(0)
 t = rng.uniform(0, 2 * np.pi, 100)
 ring = np.column_stack([40 * np.cos(t) + 3, 40 * np.sin(t) - 2])
@@ -219,3 +219,31 @@ def test_a_bad_setting_is_named(monkeypatch):
     monkeypatch.setenv("GMPC_COMPILED", "sometimes")
     with pytest.raises(InvalidInputError, match="GMPC_COMPILED must be"):
         gmpc.fit_circle([[1, 0], [0, 1], [-1, 0], [0, -1]])
+
+
+def test_a_cold_cache_waits_for_the_compile_budget(monkeypatch):
+    # No cache index for the kernels yet: the switch would compile them (about 19 s),
+    # so the rule waits until the small fits have cost that much.
+    monkeypatch.setattr(_tiers, "_mode", "auto")
+    monkeypatch.setattr(_tiers, "_switched", False)
+    monkeypatch.setattr(_tiers, "_warm", False)
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_FRESH + 0.01)
+    assert not _tiers.use_compiled()
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_COLD)
+    assert _tiers.use_compiled()
+    monkeypatch.setattr(_tiers, "_switched", False)
+    monkeypatch.setattr(_tiers, "_warm", True)
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_FRESH + 0.01)
+    assert _tiers.use_compiled()
+
+
+def test_the_cache_lookup_finds_an_index_under_numba_cache_dir(monkeypatch, tmp_path):
+    monkeypatch.setattr(_tiers, "_KERNELS", "_no_such_kernels")
+    monkeypatch.setattr(_tiers, "_warm", None)
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    assert _tiers._cache_is_warm() is False
+    (tmp_path / "deep" / "er").mkdir(parents=True)
+    (tmp_path / "deep" / "er" / "_no_such_kernels.fit-12.py311.nbi").write_bytes(b"")
+    monkeypatch.setattr(_tiers, "_warm", None)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    assert _tiers._cache_is_warm() is True
