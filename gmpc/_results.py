@@ -134,30 +134,40 @@ def owned(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def taking_ownership(cls: type[T]) -> Callable[..., T]:
+def taking_ownership(cls: type[T], *, read_only: bool = False) -> Callable[..., T]:
     """A keyword-only constructor of `cls` for hot paths that own their arrays.
 
     It builds the same object as ``cls(...)`` from freshly computed float arrays, which
-    it marks read-only in place (as `owned` does) instead of copying, and it sets the
-    slots directly: about 1.5 us against 6 for the dataclass constructor and its
-    ``__post_init__`` on a 17-field result. Only for arrays nobody else holds.
+    it marks read-only in place (as `owned` does) instead of copying, and it fills the
+    slots directly: a 19-field result in 0.7 us against 6 for the dataclass
+    constructor and its ``__post_init__``. Only for arrays nobody else holds. With
+    `read_only` the arrays must already be read-only (views of one buffer that was
+    marked so: one call instead of one per array, 0.2 us each).
+
+    The slots are filled on an unfrozen twin of `cls` (same bases, same slots, so the
+    same memory layout) whose instance then becomes a `cls` by ``__class__``
+    assignment: plain attribute stores, where the frozen class's slot descriptors cost
+    0.2 us a call.
     """
     fields = dataclasses.fields(cls)  # type: ignore[arg-type]
-    ns: dict[str, Any] = {"_new": object.__new__, "_cls": cls}
+    names = tuple(f.name for f in fields)
+    twin = type(cls.__name__, cls.__bases__, {"__slots__": names})
+    if cls.__dict__.get("__slots__") != names:  # a layout the twin would not match
+        raise TypeError(f"{cls.__name__} keeps some fields outside its own slots.")
+    ns: dict[str, Any] = {"_new": object.__new__, "_cls": cls, "_twin": twin}
     params, body = [], []
     for f in fields:
-        ns[f"_set_{f.name}"] = cls.__dict__[f.name].__set__
         if f.default is dataclasses.MISSING:
             params.append(f.name)
         else:
             ns[f"_default_{f.name}"] = f.default
             params.append(f"{f.name}=_default_{f.name}")
-        if "ndarray" in str(f.type):
+        if "ndarray" in str(f.type) and not read_only:
             body.append(f"    if {f.name} is not None:\n"
                         f"        {f.name}.setflags(write=False)")
-        body.append(f"    _set_{f.name}(obj, {f.name})")
-    src = (f"def make(*, {', '.join(params)}):\n    obj = _new(_cls)\n" + "\n".join(body)
-           + "\n    return obj\n")
+        body.append(f"    obj.{f.name} = {f.name}")
+    src = (f"def make(*, {', '.join(params)}):\n    obj = _new(_twin)\n" + "\n".join(body)
+           + "\n    obj.__class__ = _cls\n    return obj\n")
     exec(src, ns)  # noqa: S102 - built from the class's own field names only
     return ns["make"]
 

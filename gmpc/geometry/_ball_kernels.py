@@ -5,7 +5,8 @@ origin the caller passes (the centroid), so every squared distance is formed fro
 differences of the size of the data's spread, never of its distance from the origin.
 
 numba keys a kernel's disk cache on its own file only, so the kernels here call no
-compiled function of another module (an edit there would leave stale machine code).
+compiled function of another module; `_mcc_kernels`, which builds on them, pins this
+file's source (see `_kernel_linalg`).
 """
 
 from __future__ import annotations
@@ -16,8 +17,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["enclose", "moments", "support_weights", "hull_certificate", "seed", "radii",
-           "deviations_into", "mcc_circle", "mcc_sphere"]
+__all__ = ["enclose", "enclose_from", "moments", "support_weights", "hull_certificate",
+           "certified", "seed", "radii", "radii_into", "deviations_into"]
 
 
 @jit
@@ -451,7 +452,7 @@ def radii(pts, origin, c):
 
 
 @jit
-def _certified(pts, origin, c, r, support, tol):
+def certified(pts, origin, c, r, support, tol):
     """Whether origin + c lies in the hull of its contacts (weights >= 0, residual 0).
 
     The contacts are the support first, then, where its weights fall short (a
@@ -540,138 +541,3 @@ def deviations_into(out, radius):
         out[i] -= radius
         ss += out[i] * out[i]
     return math.sqrt(ss / out.size)
-
-
-@jit
-def _spans_plane(pts, support, r):
-    """Whether three contacts form a triangle of height >= 1e-4 r.
-
-    Then the data's singular values differ by less than 1e9 for any n up to 1e9
-    (three points of height h spread any direction by h; all lie within 2 r), so they
-    are not collinear in the sense of the careful check.
-    """
-    if support.size < 3:
-        return False
-    a, b, c = support[0], support[1], support[2]
-    ux, uy = pts[b, 0] - pts[a, 0], pts[b, 1] - pts[a, 1]
-    vx, vy = pts[c, 0] - pts[a, 0], pts[c, 1] - pts[a, 1]
-    wx, wy = vx - ux, vy - uy
-    longest = math.sqrt(max(ux * ux + uy * uy, vx * vx + vy * vy, wx * wx + wy * wy))
-    return abs(ux * vy - uy * vx) / longest >= 1e-4 * r
-
-
-@jit
-def _nearly_collinear(pts):
-    """Whether the centred Gram matrix's eigenvalues differ by more than 1e12."""
-    _, s = moments(pts)
-    a, b, cc = s[0, 0], s[0, 1], s[1, 1]
-    lmax = 0.5 * (a + cc) + math.sqrt(0.25 * (a - cc) ** 2 + b * b)
-    lmin = (a * cc - b * b) / lmax if lmax > 0.0 else 0.0
-    return not lmin > 1e-12 * lmax
-
-
-@jit
-def mcc_circle(pts, tol_rel):
-    """The minimum circumscribed circle of 2-D points and its certificate, in one call.
-
-    Returns (status, cx, cy, s0, s1, s2, passes, certified, kx, ky), scalars only
-    (boxing an array costs more than this whole kernel on small inputs): status 1
-    means nearly collinear data (the caller decides with its careful path), 2 no
-    convergence; s0..s2 are the contacts (-1 unused); (kx, ky) is the algebraic (Kasa)
-    centre. The radii come from `_arc_kernels.profile_pass`, with the arc coverage.
-    """
-    origin = pts[0].copy()
-    arg, big, kc = seed(pts, origin, True)
-    c, r, support, passes = enclose_from(pts, origin, tol_rel * big, arg, 200)
-    if passes < 0:
-        return 2, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0
-    if not _spans_plane(pts, support, r):
-        if _nearly_collinear(pts):
-            return 1, 0.0, 0.0, -1, -1, -1, 0, False, 0.0, 0.0
-    ok = _certified(pts, origin, c, r, support, tol_rel * big)
-    sup = np.full(3, -1, np.int64)
-    sup[:support.size] = support
-    return (0, origin[0] + c[0], origin[1] + c[1], sup[0], sup[1], sup[2], passes, ok,
-            origin[0] + kc[0], origin[1] + kc[1])
-
-
-@jit
-def _eig3(s):
-    """Eigenvalues of a symmetric 3 x 3 matrix, decreasing (cyclic Jacobi)."""
-    a = s.copy()
-    for _ in range(50):
-        off = a[0, 1] ** 2 + a[0, 2] ** 2 + a[1, 2] ** 2
-        if off <= 1e-36 * (a[0, 0] ** 2 + a[1, 1] ** 2 + a[2, 2] ** 2) or off == 0.0:
-            break
-        for p, q in ((0, 1), (0, 2), (1, 2)):
-            if a[p, q] == 0.0:
-                continue
-            theta = (a[q, q] - a[p, p]) / (2.0 * a[p, q])
-            t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
-            c = 1.0 / math.sqrt(t * t + 1.0)
-            sn = t * c
-            for k in range(3):  # columns p, q
-                akp, akq = a[k, p], a[k, q]
-                a[k, p], a[k, q] = c * akp - sn * akq, sn * akp + c * akq
-            for k in range(3):  # rows p, q
-                apk, aqk = a[p, k], a[q, k]
-                a[p, k], a[q, k] = c * apk - sn * aqk, sn * apk + c * aqk
-    w = np.array([a[0, 0], a[1, 1], a[2, 2]])
-    w.sort()
-    return w[::-1].copy()
-
-
-@jit
-def _spans_space(pts, support, r):
-    """Whether four contacts form a tetrahedron of height >= 1e-4 r (see _spans_plane)."""
-    if support.size < 4:
-        return False
-    a = support[0]
-    u = np.empty((3, 3))
-    for t in range(3):
-        for k in range(3):
-            u[t, k] = pts[support[t + 1], k] - pts[a, k]
-    vol = abs(u[0, 0] * (u[1, 1] * u[2, 2] - u[1, 2] * u[2, 1])
-              - u[0, 1] * (u[1, 0] * u[2, 2] - u[1, 2] * u[2, 0])
-              + u[0, 2] * (u[1, 0] * u[2, 1] - u[1, 1] * u[2, 0]))
-    # Twice the largest face area bounds the height: h >= vol / (largest face x 2).
-    face = 0.0
-    for i in range(4):
-        for j in range(i + 1, 4):
-            for k in range(j + 1, 4):
-                p, q, s = support[i], support[j], support[k]
-                x0, x1, x2 = (pts[q, 0] - pts[p, 0], pts[q, 1] - pts[p, 1],
-                              pts[q, 2] - pts[p, 2])
-                y0, y1, y2 = (pts[s, 0] - pts[p, 0], pts[s, 1] - pts[p, 1],
-                              pts[s, 2] - pts[p, 2])
-                c0, c1, c2 = x1 * y2 - x2 * y1, x2 * y0 - x0 * y2, x0 * y1 - x1 * y0
-                face = max(face, math.sqrt(c0 * c0 + c1 * c1 + c2 * c2))
-    return face > 0.0 and vol / face >= 1e-4 * r
-
-
-@jit
-def mcc_sphere(pts, tol_rel, rr):
-    """The minimum circumscribed sphere of 3-D points in one call (see `mcc_circle`).
-
-    Fills rr with the deviations. Returns (status, cx, cy, cz, r_in, r_out, s0, s1, s2,
-    s3, passes, certified, rms):
-    status 1 means the data may be collinear or coplanar (the caller decides with its
-    careful path), 2 no convergence.
-    """
-    origin = pts[0].copy()
-    arg, big, _ = seed(pts, origin, False)
-    c, r, support, passes = enclose_from(pts, origin, tol_rel * big, arg, 200)
-    if passes < 0:
-        return 2, 0.0, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, -1, 0, False, 0.0
-    if not _spans_space(pts, support, r):
-        _, s = moments(pts)
-        w = _eig3(s)
-        if not w[2] > 1e-12 * w[0]:
-            return 1, 0.0, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, -1, 0, False, 0.0
-    x0, x1, x2 = origin[0] + c[0], origin[1] + c[1], origin[2] + c[2]
-    lo, hi = radii_into(pts, x0, x1, x2, rr)
-    ok = _certified(pts, origin, c, r, support, tol_rel * big)
-    sup = np.full(4, -1, np.int64)
-    sup[:support.size] = support
-    rms = deviations_into(rr, hi)
-    return 0, x0, x1, x2, lo, hi, sup[0], sup[1], sup[2], sup[3], passes, ok, rms

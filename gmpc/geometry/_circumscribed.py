@@ -19,15 +19,28 @@ __all__ = ["circle_minimum_circumscribed", "sphere_minimum_circumscribed", "min_
 
 # Constructors that take ownership of freshly computed arrays: a call of 1000 points
 # spends microseconds, and the dataclass constructors cost about 6 us per result.
-_CIRCLE = taking_ownership(CircleFit)
+_CIRCLE = taking_ownership(CircleFit, read_only=True)
 _SPHERE = taking_ownership(SphereFit)
 _CONTACT = taking_ownership(Contact)
+_F64 = np.dtype(np.float64)
 
 
 def _kernels():
     from . import _ball_kernels
 
     return _ball_kernels
+
+
+_loaded: list = []
+
+
+def _mcc():
+    """The fused kernels, imported at the first call (an import statement costs 0.8 us)."""
+    if not _loaded:
+        from . import _mcc_kernels
+
+        _loaded.append(_mcc_kernels)
+    return _loaded[0]
 
 
 def _enclose(pts: np.ndarray, origin: np.ndarray, tol: float):
@@ -62,32 +75,52 @@ def _certified(e: np.ndarray, c: np.ndarray, r: float) -> bool:
     return bool(_kernels().hull_certificate((e - c) / r))
 
 
-def _circle_2d(points: np.ndarray) -> CircleFit | None:
-    """The compiled path for 2-D input; None when the data are nearly collinear."""
-    (status, cx, cy, s0, s1, s2, passes, certified, kx,
-     ky) = _kernels().mcc_circle(points, rounding_tol(1.0))
-    if status == 1:
-        return None
-    if status == 2:
-        raise ConvergenceError("the minimum circumscribed ball did not converge.")
-    from . import _arc_kernels as arc
+def _circle_2d(points: np.ndarray, check: bool = False) -> CircleFit | None:
+    """The compiled path for 2-D input, or None (the full path then decides).
 
+    None when the data are nearly collinear or, with `check`, fail the input checks.
+    """
+    k = _mcc()
     n = points.shape[0]
-    dev = np.empty(n)
-    r_in, r_out, rms, cover = arc.profile_pass(points, cx, cy, dev)
-    # Coverage about the circle through the points (algebraic fit), not about the
-    # circumscribed centre, which always sees an arc's chord as a diameter.
-    chord = arc.chord_cover(points[:, 0], points[:, 1], kx, ky)
+    out = np.empty(k.CIRCLE_HEAD + n)
+    status = k.mcc_circle(points, out, check, rounding_tol(1.0))
+    if status == 3:
+        raise ConvergenceError("the minimum circumscribed ball did not converge.")
+    if status:
+        return None
+    out.setflags(write=False)
+    cx, cy, r_in, r_out, rms, cover, chord, passes, certified, *support = (
+        out[:k.CIRCLE_HEAD].tolist())
+    dev = out[k.CIRCLE_HEAD:]
     return _CIRCLE(
         method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
-        center=np.array([cx, cy]), radius=r_out, inner_radius=r_in, outer_radius=r_out,
+        center=out[:2], radius=r_out, inner_radius=r_in, outer_radius=r_out,
         normal=None, form_error=r_out - r_in, deviations=dev, rms=rms,
         arc_coverage=cover,
         covariance=None, parameter_names=("center_x", "center_y", "radius"),
         condition_number=1.0, iterations=int(passes), certified=bool(certified),
-        contacts=tuple(_CONTACT(index=i, role="outer", deviation=float(dev[i]))
-                       for i in (s0, s1, s2) if i >= 0),
+        contacts=tuple([_CONTACT(index=i, role="outer", deviation=float(dev[i]))
+                        for i in map(int, support) if i >= 0]),
         notes=_notes(certified, () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)))
+
+
+def quick(feature: str, points: object) -> CircleFit | SphereFit | None:
+    """The fast lane of ``fit_circle``/``fit_sphere(method="minimum_circumscribed")``.
+
+    A C-contiguous float64 array of 2-D (circle) or 3-D (sphere) points goes straight
+    to the fused kernel, which makes `as_points`'s checks itself; None means: take the
+    full path (other input, a check failing, data that may be degenerate).
+    """
+    if type(points) is not np.ndarray or points.dtype is not _F64 or points.ndim != 2:
+        return None
+    if not points.flags.c_contiguous or points.shape[0] < 2:
+        return None
+    d = points.shape[1]
+    if feature == "circle" and d == 2:
+        return _circle_2d(points, True)
+    if feature == "sphere" and d == 3:
+        return _sphere_compiled(points, True)
+    return None
 
 
 _ALGORITHM = "Welzl on a working set checked against all points"
@@ -126,16 +159,27 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
                           notes=_notes(certified, notes))
 
 
+def _sphere_compiled(points: np.ndarray, check: bool = False) -> SphereFit | None:
+    """The fused kernel's sphere; None for data that may be collinear or coplanar."""
+    k = _mcc()
+    n = points.shape[0]
+    out = np.empty(k.SPHERE_HEAD + n)
+    status = k.mcc_sphere(points, out, check, rounding_tol(1.0))
+    if status == 3:
+        raise ConvergenceError("the minimum circumscribed ball did not converge.")
+    if status:
+        return None
+    out.setflags(write=False)  # and with it the views the result holds
+    x, y, z, r_in, r_out, rms, passes, certified, *support = out[:k.SPHERE_HEAD].tolist()
+    return _sphere_result(out[:3], out[k.SPHERE_HEAD:], rms, r_in, r_out,
+                          [int(i) for i in support if i >= 0], passes, certified, ())
+
+
 def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:
     """The smallest sphere containing every point (Welzl on a working set)."""
-    rr = np.empty(points.shape[0])
-    (status, x, y, z, r_in, r_out, *support, passes, certified,
-     rms) = _kernels().mcc_sphere(points, rounding_tol(1.0), rr)
-    if status == 2:
-        raise ConvergenceError("the minimum circumscribed ball did not converge.")
-    if status == 0:
-        return _sphere_result(np.array([x, y, z]), rr, rms, r_in, r_out,
-                              [i for i in support if i >= 0], passes, certified, ())
+    fit = _sphere_compiled(points)
+    if fit is not None:
+        return fit
     # Possibly collinear or coplanar: decide on centred, scaled data with the careful
     # singular values.
     centroid, scale, q = centre_and_scale(points)

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import _leastsq, _thesis
+from . import _circumscribed, _leastsq, _thesis
+from ._leastsq_small import quick
 from ._registry import dispatch, register
 from ._results import CircleFit, CylinderFit, LineFit, PlaneFit, SphereFit
 
@@ -22,6 +23,22 @@ register("sphere", "least_squares", dims=(3,), min_points=4)(
 register("cylinder", "least_squares", dims=(3,), min_points=5)(
     _leastsq.cylinder_least_squares)
 from . import _form3d, _minzone  # noqa: E402, F401  (the Chebyshev-type methods, 2-D, 3-D)
+
+
+def _fit(feature: str, points: Any, method: str, options: dict[str, Any]):
+    """Fast lanes first, then the registry, which validates and names every error.
+
+    The lanes: small least squares once compiled, and minimum circumscribed.
+    """
+    if not options:
+        fit = None
+        if method == "least_squares":
+            fit = quick(feature, points)
+        elif method == "minimum_circumscribed":
+            fit = _circumscribed.quick(feature, points)
+        if fit is not None:
+            return fit
+    return dispatch(feature, points, method, options)
 
 
 def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> LineFit:
@@ -56,7 +73,7 @@ def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> L
     >>> round(fit.form_error, 6)
     0.120008
     """
-    return dispatch("line", points, method, options)
+    return _fit("line", points, method, options)
 
 
 def fit_plane(points: Any, *, method: str = "least_squares", **options: Any) -> PlaneFit:
@@ -76,7 +93,7 @@ def fit_plane(points: Any, *, method: str = "least_squares", **options: Any) -> 
     PlaneFit
         `form_error` is the flatness: the peak-to-valley of the signed deviations.
     """
-    return dispatch("plane", points, method, options)
+    return _fit("plane", points, method, options)
 
 
 def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) -> CircleFit:
@@ -111,7 +128,7 @@ def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) ->
     >>> round(fit.radius, 12), fit.center.round(12).tolist()
     (1.0, [0.0, 0.0])
     """
-    return dispatch("circle", points, method, options)
+    return _fit("circle", points, method, options)
 
 
 def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) -> SphereFit:
@@ -137,7 +154,7 @@ def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) ->
         `form_error` is the sphericity about the fitted centre; Chebyshev-type fits
         carry `contacts`, `certified` and `notes`.
     """
-    return dispatch("sphere", points, method, options)
+    return _fit("sphere", points, method, options)
 
 
 def fit_cylinder(points: Any, *, method: str = "least_squares",

@@ -64,6 +64,13 @@ def _data_dot(cols: list[np.ndarray], vec: np.ndarray) -> np.ndarray:
 
 
 def line_least_squares(points: np.ndarray) -> LineFit:
+    """Orthogonal least-squares line of 2-D or 3-D points (small sets may run compiled)."""
+    if points.shape[0] <= _leastsq_small.SMALL:
+        return _leastsq_small.tiered(_leastsq_small.line, _line_numpy, points)
+    return _line_numpy(points)
+
+
+def _line_numpy(points: np.ndarray) -> LineFit:
     """Orthogonal least-squares line through 2-D or 3-D points.
 
     The principal direction comes from the Gram matrix of the centred data and is then

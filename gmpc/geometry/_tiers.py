@@ -36,7 +36,7 @@ SWITCH_COST_LOADED = 0.1
 # the plane's on the same machine. Charging the warm figure then would make the first
 # lot simulation on a fresh install pay 20 times its budget.
 SWITCH_COST_COLD = 19.0
-_KERNELS = "_leastsq_kernels"
+_KERNELS = ("_leastsq_kernels", "_axis_kernels")
 
 _MODES = ("auto", "always", "never")
 
@@ -57,13 +57,15 @@ def _cache_is_warm() -> bool:
     if _warm is None:
         from pathlib import Path
 
-        pattern = f"{_KERNELS}.*.nbi"
         here = Path(__file__).resolve().parent / "__pycache__"
-        found = any(here.glob(pattern))
         custom = os.environ.get("NUMBA_CACHE_DIR")
-        if not found and custom:
-            found = any(Path(custom).rglob(pattern))
-        _warm = found
+
+        def cached(module: str) -> bool:
+            pattern = f"{module}.*.nbi"
+            return any(here.glob(pattern)) or bool(custom) and any(
+                Path(custom).rglob(pattern))
+
+        _warm = all(cached(m) for m in _KERNELS)
     return _warm
 
 

@@ -30,20 +30,23 @@ PEER_TOL = 1e-9
 
 
 def same_as_engeom(feature: str, fit, peer) -> bool:
-    """Whether a gmpc fit and engeom's (Circle2, Sphere3 or Plane3) agree to PEER_TOL."""
-    if feature == "plane":
-        n = np.array([peer.a, peer.b, peer.c])
-        return min(np.abs(fit.normal - n).max(), np.abs(fit.normal + n).max()) <= PEER_TOL
+    """Whether a gmpc fit and engeom's (Circle2, Sphere3, Plane3 or Line2) agree to PEER_TOL."""
+    if feature in ("plane", "line"):
+        n = (np.array([peer.a, peer.b, peer.c]) if feature == "plane"
+             else np.array([peer.direction.x, peer.direction.y]))
+        v = fit.normal if feature == "plane" else fit.direction
+        return min(np.abs(v - n).max(), np.abs(v + n).max()) <= PEER_TOL
     return abs(fit.radius - peer.r) <= PEER_TOL * fit.radius
 
 
 def on_tier(tier: str, call: Callable[[], object]) -> Callable[[], object]:
     """`call`, run with small fits forced onto `tier` ("numpy" or "compiled")."""
-    mode = "never" if tier == "numpy" else "always"
+    # The compiled tier as a process has it after the switch (fast lane included).
+    state = ("never", False) if tier == "numpy" else ("always", True)
 
     def run():
         saved = _tiers._mode, _tiers._switched
-        _tiers._mode, _tiers._switched = mode, False
+        _tiers._mode, _tiers._switched = state
         try:
             return call()
         finally:
@@ -60,7 +63,7 @@ which = sys.argv[2]
 if which == "engeom":
     from engeom import geom2, geom3
     fit = {"circle": geom2.Circle2.from_fit, "plane": geom3.Plane3.from_fit,
-           "sphere": geom3.Sphere3.from_fit}[sys.argv[3]]
+           "sphere": geom3.Sphere3.from_fit, "line": geom2.Line2.from_fit}[sys.argv[3]]
 else:
     import gmpc
     fit = getattr(gmpc, "fit_" + sys.argv[3])

@@ -15,8 +15,8 @@ Baselines:
   the faster of HiGHS's default and ``highs-ipm``), a lower bound on the iterated LP
   route; for MIC the one-sided LP "maximise t subject to r_i - u_i . e >= t".
 * engeom (Rust): ``Circle2.from_min_enclosing`` and ``Sphere3.from_min_enclosing`` for
-  MCC, ``Circle2.from_fit``, ``Plane3.from_fit`` and ``Sphere3.from_fit`` for least
-  squares.
+  MCC, ``Line2.from_fit``, ``Circle2.from_fit``, ``Plane3.from_fit`` and
+  ``Sphere3.from_fit`` for least squares.
 """
 
 from __future__ import annotations
@@ -215,6 +215,7 @@ def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
     ball = 12.7 * ball / np.linalg.norm(ball, axis=1)[:, None] + 1e-3 * rng.normal(size=(n, 3))
     rows, first = [], []
     peers = {
+        "line": (line, gmpc.fit_line, geom2.Line2.from_fit),
         "circle": (ring, gmpc.fit_circle, geom2.Circle2.from_fit),
         "plane": (plate, gmpc.fit_plane, geom3.Plane3.from_fit),
         "sphere": (ball, gmpc.fit_sphere, geom3.Sphere3.from_fit),
@@ -277,7 +278,8 @@ LP: one linearised Chebyshev LP (HiGHS), a lower bound on the LP route. Goal: 50
 Small least-squares fits run on numpy first and move to compiled kernels once their
 time adds up to the one-off cost of loading those (docs/least-squares.md, "Small fits").
 "Compiled" is the steady state after that switch, "numpy" the tier before it; both
-returned engeom's radius (normal, for the plane) to 1e-9 in every timed row.
+returned engeom's radius (normal for the plane, direction for the line) to 1e-9 in every
+timed row.
 
 {markdown_table(["fit", "gmpc compiled (ms)", "gmpc numpy (ms)", "engeom (ms)",
                  "compiled / engeom", "numpy / engeom", "goal", "met"], small)}

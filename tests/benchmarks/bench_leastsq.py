@@ -152,8 +152,8 @@ def _fmt_t(t):
 
 def tier_table(rng) -> tuple[list[list[str]], list[list[str]]]:
     """Small sets on each tier against engeom (paired), and first calls of a process."""
-    from engeom.geom2 import Circle2
-    from engeom.geom3 import Plane3
+    from engeom.geom2 import Circle2, Line2
+    from engeom.geom3 import Plane3, Sphere3
 
     from tests.benchmarks._paired import paired_medians
     from tests.benchmarks._small_calls import first_call_ms, on_tier, same_as_engeom
@@ -165,8 +165,14 @@ def tier_table(rng) -> tuple[list[list[str]], list[list[str]]]:
         normal = np.array([0.2, -0.3, 0.93]) / np.linalg.norm([0.2, -0.3, 0.93])
         plate = C.plane(rng, n=n, point=np.array([512.0, -300.0, 95.0]), normal=normal,
                         amplitude=2e-3)
-        for name, pts, ours, theirs in (("circle", ring, gmpc.fit_circle, Circle2.from_fit),
-                                        ("plane", plate, gmpc.fit_plane, Plane3.from_fit)):
+        edge = C.line(rng, n=n, point=np.array([512.0, -300.0]),
+                      direction=np.array([0.96, 0.28]), amplitude=2e-3)
+        ball = C.sphere(rng, n=n, center=np.array([512.0, -300.0, 95.0]), radius=12.7,
+                        amplitude=2e-3)
+        for name, pts, ours, theirs in (("line", edge, gmpc.fit_line, Line2.from_fit),
+                                        ("circle", ring, gmpc.fit_circle, Circle2.from_fit),
+                                        ("plane", plate, gmpc.fit_plane, Plane3.from_fit),
+                                        ("sphere", ball, gmpc.fit_sphere, Sphere3.from_fit)):
             compiled = on_tier("compiled", lambda ours=ours, pts=pts: ours(pts))
             numpy_ = on_tier("numpy", lambda ours=ours, pts=pts: ours(pts))
             peer = theirs(pts)

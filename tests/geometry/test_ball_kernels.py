@@ -204,3 +204,64 @@ def test_small_fits_do_not_load_the_compiler():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env=env)
     assert out.stdout.strip() == "False"
+
+
+# The fast lane of the minimum circumscribed circle and sphere
+# (`_circumscribed.quick`): a float64 array goes straight to the fused kernel, which
+# makes `as_points`'s checks itself; the result must be the full path's, bit for bit.
+
+
+def _fields(fit):
+    return (fit.center.tolist(), fit.radius, fit.inner_radius, fit.deviations.tolist(),
+            fit.rms, getattr(fit, "arc_coverage", None), fit.certified, fit.notes,
+            fit.iterations, [(c.index, c.role, c.deviation) for c in fit.contacts])
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_the_circumscribed_fast_lane_is_the_full_path(d):
+    from gmpc.geometry import _circumscribed
+
+    rng = np.random.default_rng(40 + d)
+    full = (_circumscribed.circle_minimum_circumscribed if d == 2
+            else _circumscribed.sphere_minimum_circumscribed)
+    feature = "circle" if d == 2 else "sphere"
+    lanes = 0
+    for k in range(200):
+        n = int(rng.integers(2, 400))
+        pts = rng.normal(size=(n, d)) * rng.uniform(0.1, 100) + rng.uniform(-500, 500, d)
+        if k % 4 == 0:  # arcs and caps, where the chord note appears
+            t = rng.uniform(0, rng.uniform(0.5, 3.0), n)
+            pts = 30 * np.column_stack([np.cos(t), np.sin(t)] + ([np.zeros(n)] if d == 3
+                                                                    else []))
+            if d == 3:
+                pts[:, 2] = rng.normal(size=n)
+        quick = _circumscribed.quick(feature, pts)
+        if quick is None:  # possibly degenerate (two points, say): the careful path
+            assert d == 3 and np.linalg.matrix_rank(pts - pts[0], tol=1e-6) < 3
+            continue
+        lanes += 1
+        assert _fields(quick) == _fields(full(pts))
+        assert not quick.deviations.flags.writeable
+        assert not quick.deviations.base.flags.writeable
+    assert lanes >= 190
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_bad_input_gives_the_same_error_on_the_circumscribed_fast_lane(d):
+    from gmpc.geometry import _circumscribed, _registry
+
+    feature = "circle" if d == 2 else "sphere"
+    good = np.random.default_rng(3).normal(size=(20, d))
+    bad_sets = [np.full((5, d), 2.0), good * 1e-103]
+    for value in (np.nan, np.inf, 1e101):
+        bad = good.copy()
+        bad[4, 0] = value
+        bad_sets.append(bad)
+    fit = getattr(gmpc, f"fit_{feature}")
+    for bad in bad_sets:
+        assert _circumscribed.quick(feature, bad) is None
+        with pytest.raises(gmpc.errors.GmpcError) as fast:
+            fit(bad, method="minimum_circumscribed")
+        with pytest.raises(gmpc.errors.GmpcError) as full:
+            _registry.dispatch(feature, bad, "minimum_circumscribed", {})
+        assert (type(fast.value), str(fast.value)) == (type(full.value), str(full.value))

@@ -59,13 +59,24 @@ def _plane_cases(rng, count):
         yield c + uv[:, :1] * e1 + uv[:, 1:] * e2 + dev * m, np.abs(c).max() + half
 
 
+def _line_cases(rng, count, d):
+    for _ in range(count):
+        n = int(rng.integers(3, 300))
+        c = rng.uniform(-500, 500, d)
+        half = rng.uniform(1, 100)
+        u = rng.normal(size=d)
+        u /= np.linalg.norm(u)
+        noise = 10 ** rng.uniform(-6, -1) * half * rng.normal(size=(n, d))
+        yield c + rng.uniform(-half, half, (n, 1)) * u + noise, np.abs(c).max() + half
+
+
 def _assert_same(a, b, size):
     """The tiers agree: geometry and deviations to ULP_TOL, derived figures alike."""
     k = a.condition_number
     tol = ULP_TOL * EPS * size * k
-    for name in ("center", "point", "normal"):
+    for name in ("center", "point", "normal", "direction"):
         if getattr(a, name, None) is not None:
-            scale = 1.0 / size if name == "normal" else 1.0
+            scale = 1.0 / size if name in ("normal", "direction") else 1.0
             assert np.abs(getattr(a, name) - getattr(b, name)).max() <= tol * scale, name
     if hasattr(a, "radius"):
         assert abs(a.radius - b.radius) <= tol
@@ -86,16 +97,23 @@ def _assert_same(a, b, size):
                                                          b.parameter_names)
 
 
-@pytest.mark.parametrize("feature", ["circle", "sphere", "plane"])
+@pytest.mark.parametrize("feature", ["circle", "sphere", "plane", "line2", "line3"])
 def test_compiled_and_numpy_tiers_agree_on_random_small_sets(feature):
-    rng = np.random.default_rng({"circle": 1, "sphere": 2, "plane": 3}[feature])
+    rng = np.random.default_rng({"circle": 1, "sphere": 2, "plane": 3, "line2": 4,
+                                 "line3": 5}[feature])
     numpy_fit, compiled = {
         "circle": (_leastsq._circle_numpy, _leastsq_small.circle),
         "sphere": (_leastsq._sphere_numpy, _leastsq_small.sphere),
         "plane": (_leastsq._plane_numpy, _leastsq_small.plane),
+        "line2": (_leastsq._line_numpy, _leastsq_small.line),
+        "line3": (_leastsq._line_numpy, _leastsq_small.line),
     }[feature]
-    cases = (_plane_cases(rng, 1000) if feature == "plane"
-             else _circle_cases(rng, 1000, 2 if feature == "circle" else 3))
+    if feature.startswith("line"):
+        cases = _line_cases(rng, 1000, int(feature[-1]))
+    elif feature == "plane":
+        cases = _plane_cases(rng, 1000)
+    else:
+        cases = _circle_cases(rng, 1000, 2 if feature == "circle" else 3)
     compared = 0
     for pts, size in cases:
         b = compiled(pts)
@@ -238,7 +256,7 @@ def test_a_cold_cache_waits_for_the_compile_budget(monkeypatch):
 
 
 def test_the_cache_lookup_finds_an_index_under_numba_cache_dir(monkeypatch, tmp_path):
-    monkeypatch.setattr(_tiers, "_KERNELS", "_no_such_kernels")
+    monkeypatch.setattr(_tiers, "_KERNELS", ("_no_such_kernels",))
     monkeypatch.setattr(_tiers, "_warm", None)
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     assert _tiers._cache_is_warm() is False
@@ -247,3 +265,87 @@ def test_the_cache_lookup_finds_an_index_under_numba_cache_dir(monkeypatch, tmp_
     monkeypatch.setattr(_tiers, "_warm", None)
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     assert _tiers._cache_is_warm() is True
+
+
+# The fast lane (`_leastsq_small.quick`): once switched, a float64 array goes straight
+# to its kernel, which makes `as_points`'s checks itself.
+
+_FITS = {"line": gmpc.fit_line, "plane": gmpc.fit_plane, "circle": gmpc.fit_circle,
+         "sphere": gmpc.fit_sphere}
+
+
+@pytest.fixture
+def switched(monkeypatch):
+    monkeypatch.setattr(_tiers, "_mode", "always")
+    monkeypatch.setattr(_tiers, "_switched", True)
+
+
+def _sample(feature, rng):
+    if feature == "line":
+        t = np.linspace(0, 40, 30)
+        return np.column_stack([t, 0.1 * t + 1e-3 * rng.normal(size=30)])
+    if feature == "plane":
+        return np.column_stack([rng.uniform(0, 50, (30, 2)), 1e-3 * rng.normal(size=30)])
+    d = 2 if feature == "circle" else 3
+    v = rng.normal(size=(30, d))
+    return 7 + 12 * v / np.linalg.norm(v, axis=1)[:, None] + 1e-3 * rng.normal(size=(30, d))
+
+
+@pytest.mark.parametrize("feature", sorted(_FITS))
+def test_the_fast_lane_returns_the_compiled_tiers_result(feature, switched):
+    pts = _sample(feature, np.random.default_rng(7))
+    quick = _leastsq_small.quick(feature, pts)
+    assert quick is not None
+    via_dispatch = gmpc.geometry._registry.dispatch(feature, pts, "least_squares", {})
+    for name in ("center", "point", "normal", "direction", "radius", "deviations", "rms",
+                 "form_error", "covariance", "condition_number", "certified"):
+        a, b = getattr(quick, name, None), getattr(via_dispatch, name, None)
+        assert (a is None) == (b is None), name
+        if a is not None:
+            assert np.array_equal(a, b), name
+    # The arrays a result holds are read-only, as on every other path.
+    assert not quick.deviations.flags.writeable
+    # Inputs the lane leaves to the full path: other dtypes, orders, list input.
+    for other in (pts.astype(np.float32), np.asfortranarray(pts), pts.tolist()):
+        assert _leastsq_small.quick(feature, other) is None
+        same = _leastsq_small.quick(feature, np.ascontiguousarray(other, dtype=np.float64))
+        assert np.array_equal(_FITS[feature](other).deviations, same.deviations)
+
+
+def _bad_inputs(feature, rng):
+    good = _sample(feature, rng)
+    d = good.shape[1]
+    least = {"line": 2, "plane": 3, "circle": 3, "sphere": 4}[feature]
+    for value in (np.nan, np.inf, -np.inf, 1e101):
+        bad = good.copy()
+        bad[5, d - 1] = value
+        yield bad
+    yield np.full((10, d), 3.0)  # all identical
+    few = good.copy()
+    few[least - 1:] = few[0]  # one distinct row short
+    yield few
+    tiny = good * 1e-103  # an extent below the floor
+    yield tiny
+
+
+@pytest.mark.parametrize("feature", sorted(_FITS))
+def test_bad_input_gives_the_same_error_on_the_fast_lane(feature, switched, monkeypatch):
+    for bad in _bad_inputs(feature, np.random.default_rng(11)):
+        assert _leastsq_small.quick(feature, bad) is None
+        with pytest.raises(gmpc.errors.GmpcError) as fast:
+            _FITS[feature](bad)
+        monkeypatch.setattr(_tiers, "_switched", False)
+        monkeypatch.setattr(_tiers, "_mode", "never")
+        with pytest.raises(gmpc.errors.GmpcError) as full:
+            _FITS[feature](bad)
+        monkeypatch.setattr(_tiers, "_mode", "always")
+        monkeypatch.setattr(_tiers, "_switched", True)
+        assert (type(fast.value), str(fast.value)) == (type(full.value), str(full.value))
+
+
+def test_the_compiled_checks_use_the_validation_limits():
+    from gmpc import _validation
+    from gmpc.geometry import _kernel_linalg
+
+    assert _kernel_linalg.COORDINATE_LIMIT == _validation.COORDINATE_LIMIT
+    assert _kernel_linalg.EXTENT_FLOOR == _validation.EXTENT_FLOOR

@@ -1,0 +1,313 @@
+"""Compiled least-squares line (2-D, 3-D) and plane for small point sets.
+
+The principal-axis fits of `_leastsq`, step for step, as loops with the sums kept in
+scalars: a fit of 100 points costs a few microseconds. Each kernel writes every
+figure of its result into one output array (boxing several small arrays costs more
+than the fit itself) and returns a status: 0 done; 1 the input needs a branch only
+the numpy path has (a plane near the collinear threshold), which then decides and
+raises as before; 2 the input fails the fast path's check (`_kernel_linalg.checked`),
+and the full path names the error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._jit import jit
+from ._kernel_linalg import checked, derived, norm, orient, quad, stats, sym_eig
+
+__all__ = ["line_fit", "plane_fit", "LINE_HEAD", "PLANE_HEAD"]
+
+# is_thin's quick test for planes (see _leastsq_kernels).
+_THIN_QUICK = (1e3 * 1e-10) ** 2
+# The output layouts: the head (fixed figures), then the n deviations.
+#   line, d = 2 or 3: point (d), direction (d), normal (d; 2-D only), covariance
+#     (m x m, m = 2 (d = 2) or 4), form error, rms, condition, has-covariance, certified;
+#   plane: point (3), normal (3), covariance (3 x 3), least and greatest deviation, rms,
+#     condition, has-covariance, certified.
+LINE_HEAD = (0, 0, 15, 30)
+PLANE_HEAD = 21
+# numba caches a kernel by its own file's stamp: this pin (the SHA-256 prefix of the
+# source this file compiles against, checked by tests/geometry/test_kernel_pins.py)
+# makes every edit there change this file too (see `_kernel_linalg`).
+_PINNED = {"_kernel_linalg": "7dded9e357b2"}
+
+
+@jit
+def _centred(points, q):
+    """Fill q with points - centroid (as centred_columns: shifted by row 0 first)."""
+    n, d = points.shape
+    centroid = np.empty(d)
+    for k in range(d):
+        ref = points[0, k]
+        s = 0.0
+        for i in range(n):
+            s += points[i, k] - ref
+        m = s / n
+        for i in range(n):
+            q[i, k] = (points[i, k] - ref) - m
+        centroid[k] = ref + m
+    return centroid
+
+
+@jit
+def _gram(q):
+    """The Gram matrix of the centred rows, summed in scalars (d = 2 or 3)."""
+    n, d = q.shape
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
+    if d == 2:
+        for i in range(n):
+            x = q[i, 0]
+            y = q[i, 1]
+            g00 += x * x
+            g01 += x * y
+            g11 += y * y
+    else:
+        for i in range(n):
+            x = q[i, 0]
+            y = q[i, 1]
+            z = q[i, 2]
+            g00 += x * x
+            g01 += x * y
+            g02 += x * z
+            g11 += y * y
+            g12 += y * z
+            g22 += z * z
+    g = np.empty((d, d))
+    g[0, 0] = g00
+    g[0, 1] = g[1, 0] = g01
+    g[1, 1] = g11
+    if d == 3:
+        g[0, 2] = g[2, 0] = g02
+        g[1, 2] = g[2, 1] = g12
+        g[2, 2] = g22
+    return g
+
+
+@jit
+def _along(q, v, out):
+    """out_i = q_i . v."""
+    n, d = q.shape
+    for i in range(n):
+        s = 0.0
+        for k in range(d):
+            s += q[i, k] * v[k]
+        out[i] = s
+
+
+@jit
+def line_fit(points, out, check):
+    """Least-squares line of (n, d) points into `out` (see LINE_HEAD); the status."""
+    n, d = points.shape
+    if check and not checked(points, 2):
+        return 2
+    head = LINE_HEAD[d]
+    dev = out[head:]
+    q = np.empty((n, d))
+    centroid = _centred(points, q)
+    g = _gram(q)
+    w, axes = sym_eig(g)
+    direction = out[d:2 * d]
+    direction[:] = axes[0]
+    along = np.empty(n)
+    _along(q, direction, along)
+    # Tilt the direction toward each perpendicular axis by (s . r_i) / (s . s).
+    ss = 0.0
+    for i in range(n):
+        ss += along[i] * along[i]
+    if ss > 0.0:
+        sq = np.zeros(d)
+        for i in range(n):
+            for k in range(d):
+                sq[k] += q[i, k] * along[i]
+        for j in range(1, d):
+            t = 0.0
+            for k in range(d):
+                t += axes[j, k] * sq[k]
+            t /= ss
+            for k in range(d):
+                direction[k] += t * axes[j, k]
+        size = norm(direction)
+        for k in range(d):
+            direction[k] /= size
+        _along(q, direction, along)
+    # orient_along(direction, last - first), by the largest component when square.
+    dot = 0.0
+    for k in range(d):
+        dot += direction[k] * (points[n - 1, k] - points[0, k])
+    if dot == 0.0:
+        orient(direction)
+    elif dot < 0.0:
+        for k in range(d):
+            direction[k] = -direction[k]
+    if direction[0] * axes[0, 0] + direction[1] * axes[0, 1] + (
+            direction[2] * axes[0, 2] if d == 3 else 0.0) < 0.0:
+        for i in range(n):
+            along[i] = -along[i]
+    scale = math.sqrt((g[0, 0] + g[1, 1] + (g[2, 2] if d == 3 else 0.0)) / n)
+    if scale == 0.0:
+        scale = 1.0
+    sa = 0.0
+    for i in range(n):
+        sa += along[i]
+    if d == 2:
+        normal = out[4:6]
+        normal[0] = -direction[1]
+        normal[1] = direction[0]
+        _along(q, normal, dev)
+        lo, hi, rr = stats(dev)
+        ad = sd = 0.0
+        for i in range(n):
+            ad += along[i] * dev[i]
+            sd += dev[i]
+        a = np.empty((2, 2))
+        a[0, 0] = n
+        a[0, 1] = a[1, 0] = -sa
+        a[1, 1] = ss
+        grad = np.empty(2)
+        grad[0] = -sd
+        grad[1] = ad
+        cov = out[6:10].reshape((2, 2))
+        has_cov, _, certified = derived(a, grad, rr, n, scale, 2, cov)
+        tail = 10
+        form = hi - lo
+    else:
+        e1 = np.empty(3)
+        e2 = np.empty(3)
+        c = axes[2]
+        e1[0] = direction[1] * c[2] - direction[2] * c[1]
+        e1[1] = direction[2] * c[0] - direction[0] * c[2]
+        e1[2] = direction[0] * c[1] - direction[1] * c[0]
+        size = norm(e1)
+        for k in range(3):
+            e1[k] /= size
+        e2[0] = direction[1] * e1[2] - direction[2] * e1[1]
+        e2[1] = direction[2] * e1[0] - direction[0] * e1[2]
+        e2[2] = direction[0] * e1[1] - direction[1] * e1[0]
+        s1 = s2 = a1 = a2 = rr = big = 0.0
+        for i in range(n):
+            r1 = q[i, 0] * e1[0] + q[i, 1] * e1[1] + q[i, 2] * e1[2]
+            r2 = q[i, 0] * e2[0] + q[i, 1] * e2[1] + q[i, 2] * e2[2]
+            s1 += r1
+            s2 += r2
+            a1 += along[i] * r1
+            a2 += along[i] * r2
+            rr += r1 * r1 + r2 * r2
+            dev[i] = math.sqrt(r1 * r1 + r2 * r2)
+            big = max(big, dev[i])
+        # Two independent orthogonal residual components per point, each with the
+        # Jacobian [-1, s] of a 2-D line.
+        a = np.zeros((4, 4))
+        a[0, 0] = a[1, 1] = n
+        a[2, 2] = a[3, 3] = ss
+        a[0, 2] = a[2, 0] = a[1, 3] = a[3, 1] = -sa
+        grad = np.empty(4)
+        grad[0] = -s1
+        grad[1] = -s2
+        grad[2] = a1
+        grad[3] = a2
+        cov = out[9:25].reshape((4, 4))
+        has_cov, _, certified = derived(a, grad, rr, 2 * n, scale, 4, cov)
+        tail = 25
+        form = 2.0 * big
+        rr = 0.0
+        for i in range(n):
+            rr += dev[i] * dev[i]
+    for k in range(d):
+        out[k] = centroid[k]
+    gap = w[0] - w[1]
+    out[tail] = form
+    out[tail + 1] = math.sqrt(rr / n)
+    out[tail + 2] = math.inf if gap <= 0.0 else w[0] / gap
+    out[tail + 3] = has_cov
+    out[tail + 4] = certified
+    return 0
+
+
+@jit
+def plane_fit(points, out, check):
+    """Least-squares plane of (n, 3) points into `out` (see PLANE_HEAD); the status."""
+    n = points.shape[0]
+    if check and not checked(points, 3):
+        return 2
+    dev = out[PLANE_HEAD:]
+    q = np.empty((n, 3))
+    centroid = _centred(points, q)
+    gm = _gram(q)
+    w, axes = sym_eig(gm)
+    if w[1] <= _THIN_QUICK * w[0]:
+        return 1
+    normal = out[3:6]
+    normal[:] = axes[2]
+    # One Gauss-Newton step on the two tilts, with residuals evaluated on the data.
+    d0 = d1 = d2 = 0.0
+    for i in range(n):
+        s = q[i, 0] * normal[0] + q[i, 1] * normal[1] + q[i, 2] * normal[2]
+        d0 += q[i, 0] * s
+        d1 += q[i, 1] * s
+        d2 += q[i, 2] * s
+    for j in range(2):
+        uu = quad(axes[j], gm, axes[j])
+        if uu > 0.0:
+            t = (axes[j, 0] * d0 + axes[j, 1] * d1 + axes[j, 2] * d2) / uu
+            for k in range(3):
+                normal[k] -= t * axes[j, k]
+    size = norm(normal)
+    for k in range(3):
+        normal[k] /= size
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    t = axes[0, 0] * normal[0] + axes[0, 1] * normal[1] + axes[0, 2] * normal[2]
+    for k in range(3):
+        e1[k] = axes[0, k] - t * normal[k]
+    size = norm(e1)
+    for k in range(3):
+        e1[k] /= size
+    orient(e1)  # as the numpy path: the eigenvector's sign is arbitrary
+    e2[0] = normal[1] * e1[2] - normal[2] * e1[1]
+    e2[1] = normal[2] * e1[0] - normal[0] * e1[2]
+    e2[2] = normal[0] * e1[1] - normal[1] * e1[0]
+    orient(normal)
+    sdev = d0 = d1 = d2 = u0 = u1 = u2 = 0.0
+    for i in range(n):
+        x = q[i, 0]
+        y = q[i, 1]
+        z = q[i, 2]
+        s = x * normal[0] + y * normal[1] + z * normal[2]
+        dev[i] = s
+        sdev += s
+        d0 += x * s
+        d1 += y * s
+        d2 += z * s
+        u0 += x
+        u1 += y
+        u2 += z
+    a = np.empty((3, 3))
+    a[0, 0] = n
+    a[0, 1] = a[1, 0] = -(e1[0] * u0 + e1[1] * u1 + e1[2] * u2)
+    a[0, 2] = a[2, 0] = -(e2[0] * u0 + e2[1] * u1 + e2[2] * u2)
+    a[1, 1] = quad(e1, gm, e1)
+    a[1, 2] = a[2, 1] = quad(e1, gm, e2)
+    a[2, 2] = quad(e2, gm, e2)
+    grad = np.empty(3)
+    grad[0] = -sdev
+    grad[1] = e1[0] * d0 + e1[1] * d1 + e1[2] * d2
+    grad[2] = e2[0] * d0 + e2[1] * d1 + e2[2] * d2
+    scale = math.sqrt((gm[0, 0] + gm[1, 1] + gm[2, 2]) / n)
+    if scale == 0.0:
+        scale = 1.0
+    lo, hi, rr = stats(dev)
+    cov = out[6:15].reshape((3, 3))
+    has_cov, _, certified = derived(a, grad, rr, n, scale, 3, cov)
+    for k in range(3):
+        out[k] = centroid[k]
+    gap = w[1] - w[2]
+    out[15] = lo
+    out[16] = hi
+    out[17] = math.sqrt(rr / n)
+    out[18] = math.inf if gap <= 0.0 else w[0] / gap
+    out[19] = has_cov
+    out[20] = certified
+    return 0
