@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from ._kernel_linalg import checked, derived, norm, orient, quad, stats, sym_eig
+from ._kernel_linalg import centre, checked, derived, norm, orient, quad, stats, sym_eig
 
 __all__ = ["line_fit", "plane_fit", "LINE_HEAD", "PLANE_HEAD"]
 
@@ -32,24 +32,7 @@ PLANE_HEAD = 21
 # numba caches a kernel by its own file's stamp: this pin (the SHA-256 prefix of the
 # source this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # makes every edit there change this file too (see `_kernel_linalg`).
-_PINNED = {"_kernel_linalg": "7dded9e357b2"}
-
-
-@jit
-def _centred(points, q):
-    """Fill q with points - centroid (as centred_columns: shifted by row 0 first)."""
-    n, d = points.shape
-    centroid = np.empty(d)
-    for k in range(d):
-        ref = points[0, k]
-        s = 0.0
-        for i in range(n):
-            s += points[i, k] - ref
-        m = s / n
-        for i in range(n):
-            q[i, k] = (points[i, k] - ref) - m
-        centroid[k] = ref + m
-    return centroid
+_PINNED = {"_kernel_linalg": "e2a71409d6db"}
 
 
 @jit
@@ -106,7 +89,7 @@ def line_fit(points, out, check):
     head = LINE_HEAD[d]
     dev = out[head:]
     q = np.empty((n, d))
-    centroid = _centred(points, q)
+    centroid, _ = centre(points, False, q)
     g = _gram(q)
     w, axes = sym_eig(g)
     direction = out[d:2 * d]
@@ -234,7 +217,7 @@ def plane_fit(points, out, check):
         return 2
     dev = out[PLANE_HEAD:]
     q = np.empty((n, 3))
-    centroid = _centred(points, q)
+    centroid, _ = centre(points, False, q)
     gm = _gram(q)
     w, axes = sym_eig(gm)
     if w[1] <= _THIN_QUICK * w[0]:

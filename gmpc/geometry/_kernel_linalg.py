@@ -16,7 +16,7 @@ import numpy as np
 from ._jit import jit
 
 __all__ = ["sym_eig", "lu", "solve", "inverse", "derived", "orient", "quad", "norm",
-           "stats", "checked", "EPS", "COORDINATE_LIMIT", "EXTENT_FLOOR"]
+           "stats", "checked", "centre", "EPS", "COORDINATE_LIMIT", "EXTENT_FLOOR"]
 
 EPS = 2.220446049250313e-16
 # gmpc._validation's limits, repeated as literals for the compiled check (a test keeps
@@ -252,3 +252,33 @@ def checked(points, k):
             if m == k:
                 return True
     return False
+
+
+@jit
+def centre(points, scaled, q):
+    """Centroid and scale, and q = (points - centroid) / scale, both (n, d)."""
+    n, d = points.shape
+    centroid = np.empty(d)
+    for k in range(d):
+        ref = points[0, k]
+        s = 0.0
+        for i in range(n):
+            q[i, k] = points[i, k] - ref
+            s += q[i, k]
+        m = s / n
+        for i in range(n):
+            q[i, k] -= m
+        centroid[k] = ref + m
+    scale = 1.0
+    if scaled:
+        ss = 0.0
+        for i in range(n):
+            for k in range(d):
+                ss += q[i, k] * q[i, k]
+        scale = math.sqrt(ss / n)
+        if scale == 0.0:
+            scale = 1.0
+        for i in range(n):
+            for k in range(d):
+                q[i, k] /= scale
+    return centroid, scale

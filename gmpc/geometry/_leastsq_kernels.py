@@ -17,7 +17,7 @@ import numpy as np
 
 from ._arc_kernels import arc_coverage_about
 from ._jit import jit
-from ._kernel_linalg import EPS, checked, derived, norm, solve, stats, sym_eig
+from ._kernel_linalg import EPS, centre, checked, derived, norm, solve, stats, sym_eig
 
 __all__ = ["radial_fit"]
 
@@ -29,37 +29,7 @@ _MAX_ITER = 200
 # numba caches a kernel by its own file's stamp: these pins (SHA-256 prefixes of the
 # sources this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # make every edit there change this file too (see `_kernel_linalg`).
-_PINNED = {"_arc_kernels": "81434fdd7227", "_kernel_linalg": "7dded9e357b2"}
-
-
-@jit
-def _centre(points, scaled, q):
-    """Centroid and scale, and q = (points - centroid) / scale, both (n, d)."""
-    n, d = points.shape
-    centroid = np.empty(d)
-    for k in range(d):
-        ref = points[0, k]
-        s = 0.0
-        for i in range(n):
-            q[i, k] = points[i, k] - ref
-            s += q[i, k]
-        m = s / n
-        for i in range(n):
-            q[i, k] -= m
-        centroid[k] = ref + m
-    scale = 1.0
-    if scaled:
-        ss = 0.0
-        for i in range(n):
-            for k in range(d):
-                ss += q[i, k] * q[i, k]
-        scale = math.sqrt(ss / n)
-        if scale == 0.0:
-            scale = 1.0
-        for i in range(n):
-            for k in range(d):
-                q[i, k] /= scale
-    return centroid, scale
+_PINNED = {"_arc_kernels": "81434fdd7227", "_kernel_linalg": "e2a71409d6db"}
 
 
 @jit
@@ -317,7 +287,7 @@ def radial_fit(points, out, check):
     head = d + m * m + 9
     resid = out[head:]
     q = np.empty((n, d))
-    centroid, scale = _centre(points, True, q)
+    centroid, scale = centre(points, True, q)
     x = np.empty(m)
     if _kasa(q, x):
         return 1
