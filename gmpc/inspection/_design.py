@@ -39,7 +39,9 @@ TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity",
                          "symmetry"),
               "line": ("straightness", "parallelism", "perpendicularity", "angularity",
                        "profile"),
-              "plane": ("flatness",), "rectangle": ("diagonal", "angle")}
+              "plane": ("flatness", "parallelism", "perpendicularity", "angularity",
+                        "profile"),
+              "rectangle": ("diagonal", "angle")}
 FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness"}
 MM_PER_INCH = 25.4
 
@@ -86,6 +88,8 @@ class SurfaceProcess:
     roughness: float
     # The centre moved along the part's x and y (round features: a location error).
     shift: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))
+    # A side face turned about its top edge (radians; planes on side faces).
+    taper: Dist = Dist(0.0)
 
 
 @dataclass(frozen=True)

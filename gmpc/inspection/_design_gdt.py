@@ -18,6 +18,7 @@ import numpy as np
 
 from .._config import Table
 from ._design import Characteristic, InspectFeature
+from ._design_planes import check_plane_callouts
 
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
@@ -152,6 +153,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
     for f, t in zip(inspect, tables, strict=True):
+        if f.kind == "plane":
+            check_plane_callouts(f, t, features)
+            continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "concentricity":
                 _check_coaxial(t, f, spec["datum"], features)

@@ -73,6 +73,9 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                 raise dt.fail("width", f"must be less than the line's length ({length:g}), "
                               f"got {size:g}.")
         else:
+            if f.face != "top":
+                raise dt.fail("inspect", f"names {fname!r}, a plane on a side face: its "
+                              "defects are not modelled yet (give its points instead).")
             if dt.has("area") == dt.has("width"):
                 raise dt.error("a plane's defect needs exactly one of 'width' (the diameter "
                                "of the disc) or 'area'.", key=dt.key)
@@ -115,6 +118,7 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             sub = st.table(key)
             round_ = "." not in key
             shift = (Dist(0.0), Dist(0.0))
+            taper = Dist(0.0)
             if round_:
                 size = _dist(sub, "radius")
                 squareness = Dist(0.0)
@@ -124,9 +128,12 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                 squareness = _dist(sub, "squareness")
                 if key.endswith(".top") and (squareness.value or squareness.std):
                     raise sub.fail("squareness", "is for side faces, not the top.")
-                squareness = Dist(math.radians(squareness.value),
-                                  math.radians(squareness.sigma),
-                                  math.radians(squareness.half_width))
+                squareness = _radians(squareness)
+                taper = _radians(_dist(sub, "taper"))
+                if (taper.value or taper.std) and (key.endswith(".top") or not any(
+                        f.surface == key and f.kind == "plane" for f in inspect)):
+                    raise sub.fail("taper", "turns a side face about its top edge; it is "
+                                   "for faces inspected as planes (a line is one depth).")
             lobes = []
             for lt in sub.tables("lobes"):
                 order = lt.integer("order", minimum=1)
@@ -141,10 +148,15 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             rough = sub.real("roughness", default=0.0, nonnegative=True)
             sub.close()
             surfaces[key] = SurfaceProcess(key=key, size=size, squareness=squareness,
-                                           lobes=tuple(lobes), roughness=rough, shift=shift)
+                                           lobes=tuple(lobes), roughness=rough, shift=shift,
+                                           taper=taper)
         st.close()
     t.close()
     return beta, specs, surfaces
+
+
+def _radians(d: Dist) -> Dist:
+    return Dist(math.radians(d.value), math.radians(d.sigma), math.radians(d.half_width))
 
 
 def _line_length(f: InspectFeature) -> float:

@@ -31,6 +31,7 @@ from ._design import (
     InspectFeature,
 )
 from ._design_gdt import CALLOUTS, check_callouts, read_callout
+from ._design_planes import read_side_plane
 from ._design_process import read_lot, read_process
 
 __all__ = ["read_design", "design_from_dict"]
@@ -238,9 +239,10 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
         if kind == "line" and face not in SIDE_FACES:
             raise t.fail("surface", f"must name a side face of the block for a line "
                          f"(block.front, .back, .left or .right), got {surface!r}.")
-        if kind == "plane" and face != "top":
-            raise t.fail("surface", f"must name the block's top face for a plane "
-                         f"({feat_name}.top), got {surface!r}.")
+        if kind == "plane" and face != "top" and face not in SIDE_FACES:
+            raise t.fail("surface", f"must name a face of the block for a plane "
+                         f"({feat_name}.top, .front, .back, .left or .right), got "
+                         f"{surface!r}.")
         if kind == "rectangle" and face:
             raise t.fail("surface", f"must name the block itself for a rectangle "
                          f"({feat_name!r}), got {surface!r}.")
@@ -251,8 +253,10 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
                 raise t.fail("depth", f"must lie between the probe radius ({probe_r:g}) and "
                              f"the block's height less it ({H - probe_r:g}), got {depth:g}.")
         geometry = {"length": L, "width": W, "height": H, "depth": depth}
-        if kind == "plane":
+        if kind == "plane" and face == "top":
             geometry["holes"] = _holes(features, L, W)
+        elif kind == "plane":
+            read_side_plane(t, geometry, margin_default=margin_default, probe_r=probe_r)
     else:  # pragma: no cover - choice() already checked
         raise AssertionError(kind)
     margin = t.real("margin", default=margin_default, nonnegative=True)

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ._design import Design, InspectFeature
+from ._design import SIDE_FACES, Design, InspectFeature
 from ._program import EDGE_CODES, _num, _stand_off, _vec
 
 __all__ = ["dmis_program_text", "program_for", "DMIS_SUFFIXES", "dmis_sources"]
@@ -199,7 +199,8 @@ def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
         if "roundness" in tols:
             out.append(f"OUTPUT/{form},TA({n}_R)")
         return out
-    start = _stand_off(design, pts[0], app[0]) if f.kind == "line" else pts[0]
+    side = f.face in SIDE_FACES  # a line or plane probed from outside a side face
+    start = _stand_off(design, pts[0], app[0]) if side else pts[0]
     if f.kind == "line":
         d = pts[-1] - pts[0]
         out.append(f"F({n})=FEAT/LINE,UNBND,CART,{_vec(*pts[0])},{_vec(d[0], d[1], 0.0)},"
@@ -207,14 +208,15 @@ def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
         out.append(f"GEOALG/LINE,{_ALG[f.criterion]}")
     else:
         centre = pts.mean(axis=0)
-        out.append(f"F({n})=FEAT/PLANE,CART,{_vec(*centre)},0,0,1")
+        normal = -app[0] if side else (0.0, 0.0, 1.0)
+        out.append(f"F({n})=FEAT/PLANE,CART,{_vec(*centre)},{_vec(*normal)}")
         out.append(f"GEOALG/PLANE,{_ALG[f.criterion]}")
     out.append(f"GOTO/{_vec(start[0], start[1], zc)}")
-    if f.kind == "line":
+    if side:
         out.append(f"GOTO/{_vec(start[0], start[1], pts[0][2])}")
     out.append(f"MEAS/{'LINE' if f.kind == 'line' else 'PLANE'},F({n}),{len(pts)}")
     out += [_ptmeas(pt, a) for pt, a in zip(pts, app, strict=True)]
-    end = _stand_off(design, pts[-1], app[-1]) if f.kind == "line" else pts[-1]
+    end = _stand_off(design, pts[-1], app[-1]) if side else pts[-1]
     out.append(f"  GOTO/{_vec(end[0], end[1], zc)}")
     out.append("ENDMES")
     q = "straightness" if f.kind == "line" else "flatness"

@@ -33,6 +33,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ._design_planes import plane_callout_values
+
 __all__ = ["callout_values"]
 
 
@@ -96,6 +98,10 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
 
     out: dict[str, float] = {}
     for f in design.inspect:
+        if f.kind == "plane":
+            out.update(plane_callout_values(design, f, points, edge_frames=edge_frames,
+                                            frame=_frame))
+            continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "position":
                 out[f"{f.name}.{q}"] = _position(design, f, spec, points, edge_frames)

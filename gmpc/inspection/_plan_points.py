@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import ConfigError, InvalidInputError
 from ._design import Design, InspectFeature
+from ._design_planes import is_side_plane, side_plane_hits
 from ._process import edge_frames, face_polygon
 from ._program import order_path
 
@@ -154,6 +155,11 @@ def plan_feature_points(design: Design, f: InspectFeature, threshold: float | No
                         f"{extent:g} line; N = {n} gives P = {p:.6g}")
             u = _edge_positions(n, extent, f.margin)
             pts, app = _edge_points(f, f.face, u)
+            out.update(points=pts, approaches=app, edges=())
+        elif is_side_plane(f):
+            n = _need_points(design, f)
+            p, rule = None, f"N = {n} (given in the design; no defect is planned for)"
+            pts, app = side_plane_hits(f, n, edge_frames, order_path)
             out.update(points=pts, approaches=app, edges=())
         elif f.kind == "plane":
             face = face_polygon(f)

@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import DegenerateGeometryError
 from ..geometry import evaluate_rectangle, fit_circle, fit_line, fit_plane
 from ._design import Design, InspectFeature
+from ._design_planes import is_side_plane, true_side_plane
 from ._gdt import callout_values
 
 __all__ = ["PartDraw", "draw_part", "evaluate_feature", "edge_frames", "operator_entries"]
@@ -60,6 +61,7 @@ class SurfaceDraw:
     defect: tuple | None = None  # circle: (centre rad, half rad); face: (u, v, radius)
     depth: float = 0.0
     shift: tuple[float, float] = (0.0, 0.0)  # a round feature's centre moved (x, y)
+    taper: float = 0.0  # radians, a side face turned about its top edge
 
 
 @dataclass
@@ -121,6 +123,7 @@ def draw_part(design: Design, rng: np.random.Generator, *, defect: bool | None =
             if proc is not None:
                 sd.size = proc.size.value if mean else proc.size.draw(rng)
                 sd.squareness = proc.squareness.value if mean else proc.squareness.draw(rng)
+                sd.taper = proc.taper.value if mean else proc.taper.draw(rng)
                 sd.shift = tuple(d.value if mean else d.draw(rng) for d in proc.shift)
                 for lb in proc.lobes:
                     amp = lb.amplitude.value if mean else lb.amplitude.draw(rng)
@@ -223,6 +226,8 @@ def _write_part(design: Design, surfaces: dict) -> dict:
             entry["offset"] = sd.size
         if sd.squareness:
             entry["squareness"] = math.degrees(sd.squareness)
+        if sd.taper:
+            entry["taper"] = math.degrees(sd.taper)
         if sd.defect is not None:
             u, v, r = sd.defect
             entry["defects"] = [{"width": 2 * r, "depth": sd.depth, "profile": "flat",
@@ -292,6 +297,8 @@ def true_points(design: Design, f: InspectFeature, surfaces: dict):
         return {face: _true_edge(f, face, surfaces[f"{f.part_feature}.{face}"])
                 for face in ("front", "left", "back", "right")}
     sd = surfaces[f.surface]
+    if is_side_plane(f):
+        return true_side_plane(f, sd, edge_frames, _face_profile)
     x, y = np.meshgrid(np.linspace(0.0, g["length"], 61), np.linspace(0.0, g["width"], 43))
     x, y = x.ravel(), y.ravel()
     if sd.defect is not None:

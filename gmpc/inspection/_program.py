@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import __version__
-from ._design import Design, InspectFeature
+from ._design import SIDE_FACES, Design, InspectFeature
 
 __all__ = ["program_text", "printed_names", "buffer_names", "EDGE_CODES"]
 
@@ -157,15 +157,16 @@ def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
             out.append(f"  MOVE/TO; {_vec(s[0], s[1], zc)}")
         out.append("  DONE/;")
     else:
-        start = _stand_off(design, pts[0], app[0]) if f.kind == "line" else pts[0]
+        side = f.face in SIDE_FACES  # a line or plane probed from outside a side face
+        start = _stand_off(design, pts[0], app[0]) if side else pts[0]
         out += [f"MOVE/TO; {_vec(start[0], start[1], zc)}"]
-        if f.kind == "line":
+        if side:
             out.append(f"MOVE/TO; {_vec(start[0], start[1], pts[0][2])}")
         out.append("PRINT_OPTION/AXES;")
         out.append(f"{n} = GEOMETRIC/2D_LINE; TOP" if f.kind == "line"
                    else f"{n} = GEOMETRIC/PLANE;")
         out += _hits(pts, app)
-        end = _stand_off(design, pts[-1], app[-1]) if f.kind == "line" else pts[-1]
+        end = _stand_off(design, pts[-1], app[-1]) if side else pts[-1]
         out.append(f"  MOVE/TO; {_vec(end[0], end[1], zc)}")
         out.append("  DONE/;")
     out.append(f"{n}_P = BUFFER/DUMP;")

@@ -28,14 +28,17 @@ def plans():
             "position": plan_inspection(read_design(CAST.with_name(
                 "cast_bore_position.toml")), runs=4),
             "callouts": plan_inspection(read_design(CAST.with_name(
-                "cast_bore_callouts.toml")), runs=4)}
+                "cast_bore_callouts.toml")), runs=4),
+            "faces": plan_inspection(read_design(CAST.with_name("block_faces.toml")),
+                                     runs=4)}
 
 
 def _dmis(plan):
     return dmis_program_text(plan.design_obj, plan.features, source=plan.design)
 
 
-@pytest.mark.parametrize("which", ["quick", "cast", "block", "position", "callouts"])
+@pytest.mark.parametrize("which", ["quick", "cast", "block", "position", "callouts",
+                                   "faces"])
 def test_the_dmis_plan_takes_the_avail_program_s_points_and_values(plans, which):
     plan = plans[which]
     design = plan.design_obj
