@@ -5,7 +5,8 @@ the same axis) and ``symmetry`` (about the median plane of two inspected lines o
 opposite faces); a side-face line ``parallelism``,
 ``perpendicularity`` and ``angularity``, each to another inspected line, and ``profile``
 to one or two of them (see
-``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
+``docs/design-file.md``); a side-face plane's callouts are checked in
+:mod:`._design_planes`. Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
 :mod:`._gdt` evaluates; the datum names are checked once every entry is read.
 """

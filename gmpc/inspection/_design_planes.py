@@ -11,6 +11,11 @@ plane layouts of the top (Hammersley or Halton). Besides ``flatness`` it may car
   parallel planes at the basic angle to that datum alone (:func:`gmpc.perpendicularity`
   with ``feature="plane"``), free to turn about the datum's direction where the angle
   is not 0, as ISO 1101 has it for a single datum.
+- ``profile = { tolerance, datums }``, profile of a surface: the face against its
+  design plane in the frame A|B(|C) (:func:`gmpc.gdt.profile_surface`, the zone fixed
+  by the frame). B is on the opposite face, C on an adjacent one, as for a line's
+  profile; A is the inspected top plane when ``datums`` names it first, else the
+  nominal top.
 
 The face is the whole side: its true value is taken over the full length and height,
 while the hits cover the band, so a taper's effect is read over the band only; the
@@ -24,10 +29,11 @@ import math
 import numpy as np
 
 from .._config import Table
-from ._design import SIDE_FACES, InspectFeature
+from ._design import SIDE_FACES, Characteristic, InspectFeature
 
 __all__ = ["is_side_plane", "read_side_plane", "side_plane_hits", "true_side_plane",
-           "check_plane_callouts", "plane_callout_values", "face_axes"]
+           "read_plane_profile", "check_plane_callouts", "plane_callout_values",
+           "face_axes"]
 
 # Opposite side faces are parallel (basic angle 0); adjacent ones and the top meet a
 # side face at 90 degrees.
@@ -167,9 +173,53 @@ def check_plane_callouts(f: InspectFeature, t: Table, features: dict) -> None:
                           f"face: the callout is {other}.", key=key)
 
 
+def read_plane_profile(t: Table, q: str, *, name: str, geometry: dict, diameter=None):
+    """A side plane's ``profile``: its Characteristic; the spec goes in `geometry`."""
+    sub = t.table(q)
+    tol = sub.real("tolerance", positive=True)
+    if not sub.has("datums"):
+        raise sub.error("a profile without datums is the plane's form alone: give "
+                        "flatness, or name the datums in datums.", key=sub.key)
+    refs = sub.raw("datums")
+    if not (isinstance(refs, list) and 1 <= len(refs) <= 3
+            and all(isinstance(r, str) for r in refs)):
+        raise sub.fail("datums", "must name one to three inspected features: optionally "
+                       "the top plane (A), then a plane or line on the opposite face (B) "
+                       f"and one on an adjacent face (C); got {refs!r}.")
+    sub.close()
+    geometry.setdefault("callouts", {})[q] = {"datums": tuple(r.upper() for r in refs)}
+    # The zone sits on the design's place of the face; nothing is fitted.
+    return Characteristic(feature=name, quantity=q, criterion="fixed_zone", nominal=None,
+                          lower=None, upper=tol, form=False, key=t.where(q))
+
+
 def _check_profile(t: Table, f: InspectFeature, spec: dict, features: dict) -> None:
-    raise t.error("profile of a side-face plane is not declarable yet; give its "
-                  "orientation and flatness.", key=t.where("profile"))
+    """A|B(|C): A the top plane if named first, B on the opposite face, C adjacent."""
+    key = f"{t.where('profile')}.datums"
+    refs = spec["datums"]
+    datums = [_datum_of(t, key, f, r, features) for r in refs]
+    faces = [g.face for g in datums]
+    if "top" in faces[1:]:
+        raise t.error(f"names the top plane {refs[faces.index('top', 1)]!r} after "
+                      f"{refs[0]}: the top is datum A, named first.", key=key)
+    sides = [(r, g) for r, g in zip(refs, faces, strict=True) if g != "top"]
+    if not sides:
+        raise t.error(f"names the top plane {refs[0]!r} alone: B, a plane or line on the "
+                      f"face opposite the {f.face} face, must follow (without it the "
+                      "face's location is free).", key=key)
+    if len(sides) > 2:
+        raise t.error(f"names {len(sides)} side faces; the frame takes B on the opposite "
+                      "face and C on an adjacent one.", key=key)
+    opposite = [frozenset((f.face, g)) in _OPPOSITE for _, g in sides]
+    if not opposite[0]:
+        got = ", ".join(f"{r} on the {g} face" for r, g in sides)
+        raise t.error(f"must name a plane or line on the face opposite the {f.face} face "
+                      f"first (B), got {got}: without it the face's location is free.",
+                      key=key)
+    if len(sides) == 2 and opposite[1]:
+        raise t.error(f"names {sides[0][0]} and {sides[1][0]}, both on the opposite face; "
+                      "the second (C) is on an adjacent face.", key=key)
+    spec["top"] = faces[0] == "top"
 
 
 def _datum(design, g: InspectFeature, label: str, points: dict, edge_frames, frame):
@@ -185,6 +235,58 @@ def _datum(design, g: InspectFeature, label: str, points: dict, edge_frames, fra
                                      outward=outward))[label]
 
 
+def _frame_of(design, datums: tuple, points: dict, edge_frames, top: bool):
+    """A|B(|C) from the datums' points; A is the nominal top unless `top` names it."""
+    from ..gdt import datum_feature, datum_frame
+
+    specs = []
+    if not top:
+        g = np.linspace(0.0, 1.0, 4)
+        u, v = (a.ravel() for a in np.meshgrid(g, g))
+        block = next(f for f in design.part["features"] if f["name"] == design.datum)
+        length, width = float(block["length"]), float(block["width"])
+        specs.append(datum_feature(np.column_stack([length * u, width * v, 0.0 * u]),
+                                   label="A", outward=[0.0, 0.0, 1.0]))
+    for label, name in zip("ABC"[len(specs):], datums, strict=False):
+        f = design.feature(name)
+        pts = np.asarray(points[name], dtype=float)
+        if pts.shape[1] == 2:  # a line, in the part's x-y plane
+            pts = np.column_stack([pts, np.zeros(len(pts))])
+        outward = [0.0, 0.0, 1.0] if f.face == "top" else face_axes(f, edge_frames)[0]
+        specs.append(datum_feature(pts, label=label, outward=outward))
+    return datum_frame(*specs)
+
+
+def _nominal_points(design, name: str, edge_frames) -> np.ndarray:
+    """A feature's design place: a grid on its face (a line's, at the part's z = 0)."""
+    f = design.feature(name)
+    g = f.geometry
+    if f.face == "top":
+        a, b = np.meshgrid(np.linspace(0, g["length"], 3), np.linspace(0, g["width"], 3))
+        return np.column_stack([a.ravel(), b.ravel(), 0.0 * a.ravel()])
+    _, u, org, extent = face_axes(f, edge_frames)
+    a, d = np.meshgrid(np.linspace(0.0, extent, 3), np.linspace(0.0, g["height"], 3))
+    if f.kind == "line":
+        d = 0.0 * d
+    return org[None, :] + a.ravel()[:, None] * u[None, :] + d.ravel()[:, None] * _DOWN
+
+
+def _profile(design, f: InspectFeature, spec: dict, points: dict, edge_frames) -> float:
+    from ..gdt import NominalPlane, profile_surface
+
+    datums = spec["datums"]
+    nominal_pts = {n: _nominal_points(design, n, edge_frames) for n in datums}
+    true_frame = _frame_of(design, datums, nominal_pts, edge_frames, spec["top"])
+    normal, _, _, _ = face_axes(f, edge_frames)
+    centre = edge_frames(f.geometry["length"], f.geometry["width"])[f.face][0]
+    # The face's design plane, in the coordinates of the frame of the design's faces.
+    nominal = NominalPlane(true_frame.to_frame(np.array([centre[0], centre[1], 0.0])),
+                           true_frame.rotation @ normal)
+    frame = _frame_of(design, datums, points, edge_frames, spec["top"])
+    res = profile_surface(np.asarray(points[f.name], dtype=float), nominal, frame=frame)
+    return float(res.value)
+
+
 def plane_callout_values(design, f: InspectFeature, points: dict, *, edge_frames,
                          frame) -> dict[str, float]:
     """``"NAME.quantity"`` to the value of each callout of side plane `f`.
@@ -196,6 +298,9 @@ def plane_callout_values(design, f: InspectFeature, points: dict, *, edge_frames
     out = {}
     pts = np.asarray(points[f.name], dtype=float)
     for q, spec in f.geometry.get("callouts", {}).items():
+        if q == "profile":
+            out[f"{f.name}.{q}"] = _profile(design, f, spec, points, edge_frames)
+            continue
         g = design.feature(spec["datum"])
         datum = _datum(design, g, "A" if g.face == "top" else "B", points, edge_frames,
                        frame)

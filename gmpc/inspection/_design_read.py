@@ -31,7 +31,7 @@ from ._design import (
     InspectFeature,
 )
 from ._design_gdt import CALLOUTS, check_callouts, read_callout
-from ._design_planes import read_side_plane
+from ._design_planes import read_plane_profile, read_side_plane
 from ._design_process import read_lot, read_process
 
 __all__ = ["read_design", "design_from_dict"]
@@ -301,8 +301,8 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
         elif q in CALLOUTS:
             diameter = next(((c.lower, c.upper) for c in chars if c.quantity == "diameter"),
                             None)
-            chars.append(read_callout(t, q, name=name, geometry=geometry,
-                                      diameter=diameter))
+            read = read_plane_profile if (kind, q) == ("plane", "profile") else read_callout
+            chars.append(read(t, q, name=name, geometry=geometry, diameter=diameter))
         elif q == "diameter":
             nominal = 2.0 * geometry["radius"]
             lo, hi, nom = _limits(t, q, nominal, one_sided=False)

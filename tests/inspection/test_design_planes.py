@@ -127,6 +127,7 @@ def test_a_side_line_as_datum():
                            "depth": 0.75, "points": 8, "straightness": 0.002}
         d["inspect"][2]["perpendicularity"]["datum"] = "FRONT"
         del d["inspect"][3]["parallelism"]
+        del d["inspect"][3]["profile"]
     t = _truth(_design(edit))
     assert t["LEFTF.perpendicularity"] == pytest.approx(W * tan(0.02), abs=1e-9)
 
@@ -199,6 +200,57 @@ def test_the_program_measures_turned_sides_noise_free():
     expected = _turning_width(q, np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]))
     assert values["LEFTF.perpendicularity"] == pytest.approx(expected, abs=1e-9)
     assert values["FRONTF.perpendicularity"] == pytest.approx(0.0, abs=1e-9)
+    # The back's profile in TOPF|FRONTF|LEFTF: each hit's deviation from the design
+    # plane y = W is (x - L/2) tan(0.03 deg) at the part's x of the hit. The program's
+    # origin is where its front and left lines cross, W/2 tan(0.02 deg) along x from
+    # the corner on the turned left face, so the hits land that far along x. Probe
+    # compensation along the approach, not the face's normal, leaves every point
+    # r (1/cos(0.03 deg) - 1) outside the face: the cosine error, 1.7e-8 in the value.
+    x = back + W / 2 * tan(0.02)
+    cosine = 0.0625 * (1 / np.cos(np.radians(0.03)) - 1)
+    assert values["BACKF.profile"] == pytest.approx(
+        2 * (np.abs(x - L / 2).max() * tan(0.03) + cosine), abs=1e-9)
+
+
+@pytest.mark.parametrize("faces, value", [
+    # The back plane's deviation from its design place y = W, in the frame of the top,
+    # the front and the left: moved out by d, 2d; turned sigma about the vertical
+    # through its centre, (x - L/2) tan(sigma), so 2 (L/2) tan(sigma); turned tau about
+    # its top edge, depth tan(tau), so 2 H tan(tau).
+    ({"back": {"offset": 0.003}}, 2 * 0.003),
+    ({"back": {"squareness": 0.03}}, L * tan(0.03)),
+    ({"back": {"taper": 0.02}}, 2 * H * tan(0.02)),
+    # The front (B) moved out by 0.002 moves the frame: the back is then 0.002 too far.
+    ({"front": {"offset": 0.002}}, 2 * 0.002),
+    # C only fixes the translation along x, along which a plane does not change.
+    ({"left": {"offset": 0.002, "squareness": 0.05}}, 0.0),
+])
+def test_profile_of_the_back_face_in_its_frame(faces, value):
+    assert _truth(_design(_faces(**faces)))["BACKF.profile"] == pytest.approx(value,
+                                                                              abs=1e-9)
+
+
+def test_profile_to_the_nominal_top_and_a_side_line():
+    # Without TOPF in datums, A is the nominal top (as a line's profile has it). B is
+    # held square to A, so on a front tapered 0.04 deg it touches the front's bottom
+    # edge, H tan(0.04 deg) out: the back, 0.003 out itself, is that much further.
+    def edit(d):
+        _faces(back={"offset": 0.003}, front={"taper": 0.04})(d)
+        d["inspect"][3]["profile"]["datums"] = ["FRONTF"]
+    assert _truth(_design(edit))["BACKF.profile"] == pytest.approx(
+        2 * (0.003 + H * tan(0.04)), abs=1e-9)
+
+    # B a line on the front (one depth, so its face takes no taper).
+    def line(d):
+        edit(d)
+        d["process"]["surfaces"]["block.front"] = {"offset": 0.001}
+        d["inspect"][1] = {"name": "FRONT", "kind": "line", "surface": "block.front",
+                           "depth": 0.75, "points": 8, "straightness": 0.002}
+        d["inspect"][2]["perpendicularity"]["datum"] = "FRONT"
+        del d["inspect"][3]["parallelism"]
+        d["inspect"][3]["profile"]["datums"] = ["FRONT", "LEFTF"]
+    # The back 0.003 out, the front line's face 0.001 out: 2 (0.003 + 0.001).
+    assert _truth(_design(line))["BACKF.profile"] == pytest.approx(0.008, abs=1e-9)
 
 
 @functools.cache
@@ -209,7 +261,8 @@ def _plan():
 def test_plan_gives_each_callout_its_uncertainty():
     plan = _plan()
     for name, upper in (("FRONTF.perpendicularity", 0.003),
-                        ("LEFTF.perpendicularity", 0.004), ("BACKF.parallelism", 0.006)):
+                        ("LEFTF.perpendicularity", 0.004), ("BACKF.parallelism", 0.006),
+                        ("BACKF.profile", 0.012)):
         c = plan.characteristic(name)
         assert c.upper == pytest.approx(upper)
         assert 0 < c.expanded_uncertainty < upper / 2
@@ -223,7 +276,7 @@ def test_lot_decides_the_plane_callouts():
     assert inspected
     for p in inspected:
         for name in ("FRONTF.perpendicularity", "LEFTF.perpendicularity",
-                     "BACKF.parallelism"):
+                     "BACKF.parallelism", "BACKF.profile"):
             c = plan.characteristic(name)
             assert abs(p.values[name] - p.truth[name]) < 3 * c.expanded_uncertainty
             if p.values[name] > c.acceptance_high:
@@ -279,6 +332,7 @@ def _top_callout(d):
 def _taper_on_a_line(d):
     d["inspect"][2] = {"name": "LEFT", "kind": "line", "surface": "block.left",
                        "points": 6, "straightness": 0.002}
+    d["inspect"][3]["profile"]["datums"] = ["FRONTF"]
 
 
 def _defect_on_a_side(d):
@@ -286,7 +340,37 @@ def _defect_on_a_side(d):
     d["process"]["defects"] = [{"inspect": "FRONTF", "width": 0.2, "depth": 0.01}]
 
 
+def _profile(datums):
+    def edit(d):
+        if datums is None:
+            d["inspect"][3]["profile"] = {"tolerance": 0.01}
+        else:
+            d["inspect"][3]["profile"]["datums"] = datums
+    return edit
+
+
+def _profile_to_a_circle(d):
+    _bore(d)
+    d["inspect"][3]["profile"]["datums"] = ["TOPF", "HOLE"]
+
+
 @pytest.mark.parametrize("edit, message", [
+    (_profile(None), "inspect[3].profile: a profile without datums is the plane's form "
+                     "alone: give flatness"),
+    (_profile(["LEFTF"]), "inspect[3].profile.datums: must name a plane or line on the "
+                          "face opposite the back face first (B), got LEFTF on the left "
+                          "face: without it the face's location is free."),
+    (_profile(["TOPF"]), "inspect[3].profile.datums: names the top plane 'TOPF' alone"),
+    (_profile(["FRONTF", "TOPF"]), "inspect[3].profile.datums: names the top plane "
+                                   "'TOPF' after FRONTF: the top is datum A, named first."),
+    (_profile(["BACKF", "LEFTF"]), "inspect[3].profile.datums: names the toleranced plane "
+                                   "'BACKF' itself"),
+    (_profile(["FRONTF", "FRONTF"]), "inspect[3].profile.datums: names FRONTF and FRONTF, "
+                                     "both on the opposite face"),
+    (_profile_to_a_circle, "inspect[3].profile.datums: names 'HOLE', which is a circle"),
+    (_profile("FRONTF"), "inspect[3].profile.datums: must name one to three inspected "
+                         "features"),
+
     (_set(3, "perpendicularity", {"tolerance": 0.004, "datum": "FRONTF"}),
      "inspect[3].perpendicularity.datum: names 'FRONTF' on the front face, which is "
      "parallel to the back face: the callout is parallelism."),
