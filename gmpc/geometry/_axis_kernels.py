@@ -32,7 +32,7 @@ PLANE_HEAD = 21
 # numba caches a kernel by its own file's stamp: this pin (the SHA-256 prefix of the
 # source this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # makes every edit there change this file too (see `_kernel_linalg`).
-_PINNED = {"_kernel_linalg": "e2a71409d6db"}
+_PINNED = {"_kernel_linalg": "c9a80e60678a"}
 
 
 @jit
@@ -81,18 +81,117 @@ def _along(q, v, out):
 
 
 @jit
+def _line2(points, out):
+    """The 2-D line of `line_fit` in four passes with every sum in a scalar.
+
+    The same steps as the general kernel (centroid, principal axis of the Gram
+    matrix, one tilt correction, orientation, deviations, normal equations), with the
+    centred coordinates recomputed in each pass instead of stored and the 2 x 2
+    eigenproblem and inverse in closed form.
+    """
+    n = points.shape[0]
+    r0 = points[0, 0]
+    r1 = points[0, 1]
+    m0 = m1 = 0.0
+    for i in range(n):
+        m0 += points[i, 0] - r0
+        m1 += points[i, 1] - r1
+    m0 /= n
+    m1 /= n
+    g00 = g01 = g11 = 0.0
+    for i in range(n):
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        g00 += x * x
+        g01 += x * y
+        g11 += y * y
+    # Principal axis: angle half atan2(2 g01, g00 - g11); eigenvalues from the trace
+    # and the determinant (the small one as det / large, free of cancellation).
+    half = 0.5 * (g00 + g11)
+    w0 = half + math.hypot(0.5 * (g00 - g11), g01)
+    w1 = (g00 * g11 - g01 * g01) / w0 if w0 > 0.0 else 0.0
+    theta = 0.5 * math.atan2(2.0 * g01, g00 - g11)
+    a0 = math.cos(theta)
+    a1 = math.sin(theta)
+    # Tilt toward the normal axis (-a1, a0) by (s . r) / (s . s), s the projections.
+    ss = sn = 0.0
+    for i in range(n):
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        t = x * a0 + y * a1
+        ss += t * t
+        sn += (y * a0 - x * a1) * t  # (normal axis . q) (direction . q)
+    c0, c1 = a0, a1
+    if ss > 0.0:
+        t = sn / ss
+        c0 -= t * a1
+        c1 += t * a0
+        size = math.hypot(c0, c1)
+        c0 /= size
+        c1 /= size
+    # orient_along(direction, last - first), by the largest component when square.
+    dot = c0 * (points[n - 1, 0] - points[0, 0]) + c1 * (points[n - 1, 1] - points[0, 1])
+    if dot < 0.0 or (dot == 0.0 and (c1 if abs(c1) > abs(c0) else c0) < 0.0):
+        c0 = -c0
+        c1 = -c1
+    dev = out[15:]
+    sa = sd = ad = rr = 0.0
+    lo = math.inf
+    hi = -math.inf
+    for i in range(n):
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        t = x * c0 + y * c1  # the numpy path's `along`: along the final direction
+        e = y * c0 - x * c1
+        dev[i] = e
+        sa += t
+        sd += e
+        ad += t * e
+        rr += e * e
+        lo = min(lo, e)
+        hi = max(hi, e)
+    scale = math.sqrt((g00 + g11) / n)
+    if scale == 0.0:
+        scale = 1.0
+    # J^T J = [[n, -sa], [-sa, ss]] and J^T r = (-sd, ad): covariance and certificate.
+    det = n * ss - sa * sa
+    has_cov = n > 2 and det != 0.0
+    if has_cov:
+        f = rr / (n - 2) / det
+        out[6] = f * ss
+        out[7] = out[8] = f * sa
+        out[9] = f * n
+    slack = 1e-9 * math.sqrt(rr) + 64.0 * 2.220446049250313e-16 * scale * math.sqrt(n)
+    certified = abs(sd) <= math.sqrt(n) * slack and abs(ad) <= math.sqrt(ss) * slack
+    out[0] = r0 + m0
+    out[1] = r1 + m1
+    out[2] = c0
+    out[3] = c1
+    out[4] = -c1
+    out[5] = c0
+    gap = w0 - w1
+    out[10] = hi - lo
+    out[11] = math.sqrt(rr / n)
+    out[12] = math.inf if gap <= 0.0 else w0 / gap
+    out[13] = has_cov
+    out[14] = certified
+    return 0
+
+
+@jit
 def line_fit(points, out, check):
     """Least-squares line of (n, d) points into `out` (see LINE_HEAD); the status."""
     n, d = points.shape
     if check and not checked(points, 2):
         return 2
-    head = LINE_HEAD[d]
-    dev = out[head:]
-    q = np.empty((n, d))
+    if d == 2:
+        return _line2(points, out)
+    dev = out[LINE_HEAD[3]:]
+    q = np.empty((n, 3))
     centroid, _ = centre(points, False, q)
     g = _gram(q)
     w, axes = sym_eig(g)
-    direction = out[d:2 * d]
+    direction = out[3:6]
     direction[:] = axes[0]
     along = np.empty(n)
     _along(q, direction, along)
@@ -101,111 +200,84 @@ def line_fit(points, out, check):
     for i in range(n):
         ss += along[i] * along[i]
     if ss > 0.0:
-        sq = np.zeros(d)
-        for i in range(n):
-            for k in range(d):
-                sq[k] += q[i, k] * along[i]
-        for j in range(1, d):
+        for j in range(1, 3):
             t = 0.0
-            for k in range(d):
-                t += axes[j, k] * sq[k]
+            for i in range(n):
+                t += (q[i, 0] * axes[j, 0] + q[i, 1] * axes[j, 1]
+                      + q[i, 2] * axes[j, 2]) * along[i]
             t /= ss
-            for k in range(d):
+            for k in range(3):
                 direction[k] += t * axes[j, k]
         size = norm(direction)
-        for k in range(d):
+        for k in range(3):
             direction[k] /= size
         _along(q, direction, along)
     # orient_along(direction, last - first), by the largest component when square.
     dot = 0.0
-    for k in range(d):
+    for k in range(3):
         dot += direction[k] * (points[n - 1, k] - points[0, k])
     if dot == 0.0:
         orient(direction)
     elif dot < 0.0:
-        for k in range(d):
+        for k in range(3):
             direction[k] = -direction[k]
-    if direction[0] * axes[0, 0] + direction[1] * axes[0, 1] + (
-            direction[2] * axes[0, 2] if d == 3 else 0.0) < 0.0:
+    if (direction[0] * axes[0, 0] + direction[1] * axes[0, 1]
+            + direction[2] * axes[0, 2]) < 0.0:
         for i in range(n):
             along[i] = -along[i]
-    scale = math.sqrt((g[0, 0] + g[1, 1] + (g[2, 2] if d == 3 else 0.0)) / n)
+    scale = math.sqrt((g[0, 0] + g[1, 1] + g[2, 2]) / n)
     if scale == 0.0:
         scale = 1.0
     sa = 0.0
     for i in range(n):
         sa += along[i]
-    if d == 2:
-        normal = out[4:6]
-        normal[0] = -direction[1]
-        normal[1] = direction[0]
-        _along(q, normal, dev)
-        lo, hi, rr = stats(dev)
-        ad = sd = 0.0
-        for i in range(n):
-            ad += along[i] * dev[i]
-            sd += dev[i]
-        a = np.empty((2, 2))
-        a[0, 0] = n
-        a[0, 1] = a[1, 0] = -sa
-        a[1, 1] = ss
-        grad = np.empty(2)
-        grad[0] = -sd
-        grad[1] = ad
-        cov = out[6:10].reshape((2, 2))
-        has_cov, _, certified = derived(a, grad, rr, n, scale, 2, cov)
-        tail = 10
-        form = hi - lo
-    else:
-        e1 = np.empty(3)
-        e2 = np.empty(3)
-        c = axes[2]
-        e1[0] = direction[1] * c[2] - direction[2] * c[1]
-        e1[1] = direction[2] * c[0] - direction[0] * c[2]
-        e1[2] = direction[0] * c[1] - direction[1] * c[0]
-        size = norm(e1)
-        for k in range(3):
-            e1[k] /= size
-        e2[0] = direction[1] * e1[2] - direction[2] * e1[1]
-        e2[1] = direction[2] * e1[0] - direction[0] * e1[2]
-        e2[2] = direction[0] * e1[1] - direction[1] * e1[0]
-        s1 = s2 = a1 = a2 = rr = big = 0.0
-        for i in range(n):
-            r1 = q[i, 0] * e1[0] + q[i, 1] * e1[1] + q[i, 2] * e1[2]
-            r2 = q[i, 0] * e2[0] + q[i, 1] * e2[1] + q[i, 2] * e2[2]
-            s1 += r1
-            s2 += r2
-            a1 += along[i] * r1
-            a2 += along[i] * r2
-            rr += r1 * r1 + r2 * r2
-            dev[i] = math.sqrt(r1 * r1 + r2 * r2)
-            big = max(big, dev[i])
-        # Two independent orthogonal residual components per point, each with the
-        # Jacobian [-1, s] of a 2-D line.
-        a = np.zeros((4, 4))
-        a[0, 0] = a[1, 1] = n
-        a[2, 2] = a[3, 3] = ss
-        a[0, 2] = a[2, 0] = a[1, 3] = a[3, 1] = -sa
-        grad = np.empty(4)
-        grad[0] = -s1
-        grad[1] = -s2
-        grad[2] = a1
-        grad[3] = a2
-        cov = out[9:25].reshape((4, 4))
-        has_cov, _, certified = derived(a, grad, rr, 2 * n, scale, 4, cov)
-        tail = 25
-        form = 2.0 * big
-        rr = 0.0
-        for i in range(n):
-            rr += dev[i] * dev[i]
-    for k in range(d):
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    c = axes[2]
+    e1[0] = direction[1] * c[2] - direction[2] * c[1]
+    e1[1] = direction[2] * c[0] - direction[0] * c[2]
+    e1[2] = direction[0] * c[1] - direction[1] * c[0]
+    size = norm(e1)
+    for k in range(3):
+        e1[k] /= size
+    e2[0] = direction[1] * e1[2] - direction[2] * e1[1]
+    e2[1] = direction[2] * e1[0] - direction[0] * e1[2]
+    e2[2] = direction[0] * e1[1] - direction[1] * e1[0]
+    s1 = s2 = a1 = a2 = rr = big = 0.0
+    for i in range(n):
+        r1 = q[i, 0] * e1[0] + q[i, 1] * e1[1] + q[i, 2] * e1[2]
+        r2 = q[i, 0] * e2[0] + q[i, 1] * e2[1] + q[i, 2] * e2[2]
+        s1 += r1
+        s2 += r2
+        a1 += along[i] * r1
+        a2 += along[i] * r2
+        rr += r1 * r1 + r2 * r2
+        dev[i] = math.sqrt(r1 * r1 + r2 * r2)
+        big = max(big, dev[i])
+    # Two independent orthogonal residual components per point, each with the
+    # Jacobian [-1, s] of a 2-D line.
+    a = np.zeros((4, 4))
+    a[0, 0] = a[1, 1] = n
+    a[2, 2] = a[3, 3] = ss
+    a[0, 2] = a[2, 0] = a[1, 3] = a[3, 1] = -sa
+    grad = np.empty(4)
+    grad[0] = -s1
+    grad[1] = -s2
+    grad[2] = a1
+    grad[3] = a2
+    cov = out[9:25].reshape((4, 4))
+    has_cov, _, certified = derived(a, grad, rr, 2 * n, scale, 4, cov, False)
+    rr = 0.0
+    for i in range(n):
+        rr += dev[i] * dev[i]
+    for k in range(3):
         out[k] = centroid[k]
     gap = w[0] - w[1]
-    out[tail] = form
-    out[tail + 1] = math.sqrt(rr / n)
-    out[tail + 2] = math.inf if gap <= 0.0 else w[0] / gap
-    out[tail + 3] = has_cov
-    out[tail + 4] = certified
+    out[25] = 2.0 * big
+    out[26] = math.sqrt(rr / n)
+    out[27] = math.inf if gap <= 0.0 else w[0] / gap
+    out[28] = has_cov
+    out[29] = certified
     return 0
 
 
@@ -283,7 +355,7 @@ def plane_fit(points, out, check):
         scale = 1.0
     lo, hi, rr = stats(dev)
     cov = out[6:15].reshape((3, 3))
-    has_cov, _, certified = derived(a, grad, rr, n, scale, 3, cov)
+    has_cov, _, certified = derived(a, grad, rr, n, scale, 3, cov, False)
     for k in range(3):
         out[k] = centroid[k]
     gap = w[1] - w[2]

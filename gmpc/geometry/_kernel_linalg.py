@@ -140,11 +140,12 @@ def inverse(a, out):
 
 
 @jit
-def derived(a, g, rr, nres, scale, n_params, cov):
+def derived(a, g, rr, nres, scale, n_params, cov, with_cond=True):
     """(has covariance, condition number, certified) from A = J^T J and g = J^T r.
 
     `rr` is |r|^2 over `nres` residuals. The numpy path's covariance_normal,
-    condition_normal and stationary_normal.
+    condition_normal and stationary_normal; without `with_cond` the condition number
+    (an eigenproblem) is skipped and returned as NaN, for fits that report another.
     """
     m = a.shape[0]
     has_cov = False
@@ -154,15 +155,17 @@ def derived(a, g, rr, nres, scale, n_params, cov):
             for j in range(m):
                 cov[i, j] *= sigma2
         has_cov = True
-    norms = np.empty(m)
-    scaled = np.empty((m, m))
-    for i in range(m):
-        norms[i] = math.sqrt(a[i, i]) if a[i, i] > 0.0 else 1.0
-    for i in range(m):
-        for j in range(m):
-            scaled[i, j] = a[i, j] / (norms[i] * norms[j])
-    w, _ = sym_eig(scaled)
-    cond = math.inf if w[m - 1] <= 0.0 else math.sqrt(w[0] / w[m - 1])
+    cond = math.nan
+    if with_cond:
+        norms = np.empty(m)
+        scaled = np.empty((m, m))
+        for i in range(m):
+            norms[i] = math.sqrt(a[i, i]) if a[i, i] > 0.0 else 1.0
+        for i in range(m):
+            for j in range(m):
+                scaled[i, j] = a[i, j] / (norms[i] * norms[j])
+        w, _ = sym_eig(scaled)
+        cond = math.inf if w[m - 1] <= 0.0 else math.sqrt(w[0] / w[m - 1])
     slack = 1e-9 * math.sqrt(rr) + 64.0 * EPS * scale * math.sqrt(nres)
     certified = True
     for i in range(m):

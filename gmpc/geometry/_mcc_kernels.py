@@ -32,7 +32,7 @@ SPHERE_HEAD = 12
 # make every edit there change this file too (see `_kernel_linalg`).
 _PINNED = {
     "_arc_kernels": "81434fdd7227", "_ball_kernels": "4bb76cc6f9ce",
-    "_kernel_linalg": "e2a71409d6db",
+    "_kernel_linalg": "c9a80e60678a",
 }
 
 
