@@ -25,7 +25,9 @@ EPS = float(np.finfo(np.float64).eps)
 # half-extent) times the condition number kappa: the float64 limit of the problem.
 # Measured worst cases on these 3000 sets, in units of eps * size * kappa: centre 0.50,
 # radius 0.24, deviations 1.16 (circles, kappa up to 629 on short arcs); 0.43, 0.16,
-# 0.47 (spheres); point 1.10, normal 0.97 (eps * kappa), deviations 1.39 (planes).
+# 0.47 (spheres); point 1.10, normal 0.97 (eps * kappa), deviations 1.39 (planes);
+# point 1.39, direction 1.25, deviations 1.26 (2-D lines), 1.16, 3.25, 1.34 (3-D lines:
+# the numpy path's own direction error is 3.2 eps * kappa there, the kernel's 1.7).
 ULP_TOL = 4.0
 
 
