@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from ._kernel_linalg import centre, checked, derived, norm, orient, quad, stats, sym_eig
+from ._kernel_linalg import centre, checked, derived, norm, orient, quad, sym_eig
 
 __all__ = ["line_fit", "plane_fit", "LINE_HEAD", "PLANE_HEAD"]
 
@@ -283,26 +283,55 @@ def line_fit(points, out, check):
 
 @jit
 def plane_fit(points, out, check):
-    """Least-squares plane of (n, 3) points into `out` (see PLANE_HEAD); the status."""
+    """Least-squares plane of (n, 3) points into `out` (see PLANE_HEAD); the status.
+
+    Four passes with the sums in scalars; the centred coordinates are recomputed in
+    each pass instead of stored.
+    """
     n = points.shape[0]
     if check and not checked(points, 3):
         return 2
     dev = out[PLANE_HEAD:]
-    q = np.empty((n, 3))
-    centroid, _ = centre(points, False, q)
-    gm = _gram(q)
+    r0, r1, r2 = points[0, 0], points[0, 1], points[0, 2]
+    m0 = m1 = m2 = 0.0
+    for i in range(n):
+        m0 += points[i, 0] - r0
+        m1 += points[i, 1] - r1
+        m2 += points[i, 2] - r2
+    m0 /= n
+    m1 /= n
+    m2 /= n
+    g00 = g01 = g02 = g11 = g12 = g22 = 0.0
+    for i in range(n):
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        z = (points[i, 2] - r2) - m2
+        g00 += x * x
+        g01 += x * y
+        g02 += x * z
+        g11 += y * y
+        g12 += y * z
+        g22 += z * z
+    gm = np.empty((3, 3))
+    gm[0, 0], gm[0, 1], gm[0, 2] = g00, g01, g02
+    gm[1, 0], gm[1, 1], gm[1, 2] = g01, g11, g12
+    gm[2, 0], gm[2, 1], gm[2, 2] = g02, g12, g22
     w, axes = sym_eig(gm)
     if w[1] <= _THIN_QUICK * w[0]:
         return 1
-    normal = out[3:6]
-    normal[:] = axes[2]
     # One Gauss-Newton step on the two tilts, with residuals evaluated on the data.
+    n0, n1, n2 = axes[2, 0], axes[2, 1], axes[2, 2]
     d0 = d1 = d2 = 0.0
     for i in range(n):
-        s = q[i, 0] * normal[0] + q[i, 1] * normal[1] + q[i, 2] * normal[2]
-        d0 += q[i, 0] * s
-        d1 += q[i, 1] * s
-        d2 += q[i, 2] * s
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        z = (points[i, 2] - r2) - m2
+        s = x * n0 + y * n1 + z * n2
+        d0 += x * s
+        d1 += y * s
+        d2 += z * s
+    normal = out[3:6]
+    normal[:] = axes[2]
     for j in range(2):
         uu = quad(axes[j], gm, axes[j])
         if uu > 0.0:
@@ -325,14 +354,20 @@ def plane_fit(points, out, check):
     e2[1] = normal[2] * e1[0] - normal[0] * e1[2]
     e2[2] = normal[0] * e1[1] - normal[1] * e1[0]
     orient(normal)
-    sdev = d0 = d1 = d2 = u0 = u1 = u2 = 0.0
+    n0, n1, n2 = normal[0], normal[1], normal[2]
+    sdev = d0 = d1 = d2 = u0 = u1 = u2 = rr = 0.0
+    lo = math.inf
+    hi = -math.inf
     for i in range(n):
-        x = q[i, 0]
-        y = q[i, 1]
-        z = q[i, 2]
-        s = x * normal[0] + y * normal[1] + z * normal[2]
+        x = (points[i, 0] - r0) - m0
+        y = (points[i, 1] - r1) - m1
+        z = (points[i, 2] - r2) - m2
+        s = x * n0 + y * n1 + z * n2
         dev[i] = s
         sdev += s
+        rr += s * s
+        lo = min(lo, s)
+        hi = max(hi, s)
         d0 += x * s
         d1 += y * s
         d2 += z * s
@@ -350,14 +385,14 @@ def plane_fit(points, out, check):
     grad[0] = -sdev
     grad[1] = e1[0] * d0 + e1[1] * d1 + e1[2] * d2
     grad[2] = e2[0] * d0 + e2[1] * d1 + e2[2] * d2
-    scale = math.sqrt((gm[0, 0] + gm[1, 1] + gm[2, 2]) / n)
+    scale = math.sqrt((g00 + g11 + g22) / n)
     if scale == 0.0:
         scale = 1.0
-    lo, hi, rr = stats(dev)
     cov = out[6:15].reshape((3, 3))
     has_cov, _, certified = derived(a, grad, rr, n, scale, 3, cov, False)
-    for k in range(3):
-        out[k] = centroid[k]
+    out[0] = r0 + m0
+    out[1] = r1 + m1
+    out[2] = r2 + m2
     gap = w[1] - w[2]
     out[15] = lo
     out[16] = hi
