@@ -57,6 +57,7 @@ from ._minzone_core import (
     sharpness,
     spread_subset,
 )
+from ._minzone_small import EXCHANGE_NAME, SMALL, circle_zone_compiled, tiered_zone
 from ._numerics import column_condition
 from ._results import CircleFit
 
@@ -216,6 +217,13 @@ def _exchange_from(q: np.ndarray, c: np.ndarray, tol: float, algorithm: str):
 def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> CircleFit:
     """Minimum-zone roundness: concentric circles of least radial separation R - r."""
     algorithm = check_option(algorithm, name="algorithm", choices=CIRCLE_MZ_ALGORITHMS)
+    if algorithm == "exchange" and points.shape[0] <= SMALL:
+        return tiered_zone(circle_zone_compiled,
+                           lambda p: _circle_zone_numpy(p, algorithm), points)
+    return _circle_zone_numpy(points, algorithm)
+
+
+def _circle_zone_numpy(points: np.ndarray, algorithm: str) -> CircleFit:
     plane = Plane(points)
     q, tol = plane.q, plane.tol
     n = q.shape[0]
@@ -245,8 +253,7 @@ def circle_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> C
         r = dist(q, c)
     else:
         c, ref, r, iters = _exchange_from(q, c, tol, algorithm)
-        name = ("exchange (dual simplex on the linearised zone, exact 2+2 centre)"
-                if algorithm == "exchange" else
+        name = (EXCHANGE_NAME if algorithm == "exchange" else
                 "seed Chebyshev LP (HiGHS) on the linearised zone, exact 2+2 centre")
     local_ok, roles, cond, kappa = _mz_certificate(q, c, r, ref, tol)
     notes = []

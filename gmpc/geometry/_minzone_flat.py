@@ -42,6 +42,7 @@ from ._minzone_core import (
     spread_subset,
 )
 from ._minzone_lp import solve_seed_lp
+from ._minzone_small import SMALL, tiered_zone
 from ._numerics import (
     centre_and_scale,
     column_condition,
@@ -57,6 +58,7 @@ LINE_ALGORITHMS = ("exchange", "rotating_calipers", "hull", "lp")
 PLANE_ALGORITHMS = ("exchange", "lp")
 
 _FLAT = 1e-10
+_KERNELS = "_minzone_flat_kernels"
 _WORKING = 32
 
 
@@ -245,7 +247,14 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
             Contact(index=int(i), role="upper" if sg > 0 else "lower",
                     deviation=float(scale * (z[i] - mid)))
             for i, sg in zip(ref.index, ref.sign, strict=True))
-    dev = scale * (z - mid)
+    return _build(points, centroid, scale, normal, width, mid, scale * (z - mid), contacts,
+                  notes, condition, iterations, certified, algorithm)
+
+
+def _build(points, centroid, scale, normal, width, mid, dev, contacts, notes, condition,
+           iterations, certified, algorithm):
+    """The LineFit or PlaneFit of a zone: normal oriented, deviations in input units."""
+    n, d = points.shape
     rms = math.sqrt(float(dev @ dev) / n)
     point = centroid + scale * mid * normal
     name = {"exchange": "exchange (dual simplex, re-aligned frame)",
@@ -346,9 +355,32 @@ def _caliper_zone(points: np.ndarray, algorithm: str):
         fit, notes=tuple(n for n in fit.notes if "prove it global" not in n))
 
 
+def _zone_compiled(points: np.ndarray):
+    """The exchange's zone on the compiled kernel, or None to let numpy decide."""
+    from . import _minzone_flat_kernels
+
+    status, centroid, scale, normal, idx, sgn, z, info, iters = (
+        _minzone_flat_kernels.flat_zone_points(points))
+    if status:
+        return None
+    width, mid, cond = info.tolist()
+    dev = scale * (z - mid)
+    contacts = tuple(Contact(index=int(i), role="upper" if sg > 0 else "lower",
+                             deviation=float(dev[i]))
+                     for i, sg in zip(idx.tolist(), sgn.tolist(), strict=True))
+    return _build(points, centroid, scale, normal, width, mid, dev, contacts, [], cond,
+                  iters, True, "exchange")
+
+
 def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> LineFit:
     """Minimum-zone (Chebyshev) straightness of 2-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
+    if algorithm == "exchange" and points.shape[0] <= SMALL:
+        return tiered_zone(_zone_compiled, _line_numpy, points, kernels=_KERNELS)
+    return _line_numpy(points, algorithm)
+
+
+def _line_numpy(points: np.ndarray, algorithm: str = "exchange") -> LineFit:
     if algorithm in ("hull", "rotating_calipers"):
         return _caliper_zone(points, algorithm)
     try:
@@ -369,6 +401,12 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
 def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> PlaneFit:
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
+    if algorithm == "exchange" and points.shape[0] <= SMALL:
+        return tiered_zone(_zone_compiled, _plane_numpy, points, kernels=_KERNELS)
+    return _plane_numpy(points, algorithm)
+
+
+def _plane_numpy(points: np.ndarray, algorithm: str = "exchange") -> PlaneFit:
     try:
         fit = _zone(points, algorithm)
     except DegenerateGeometryError as exc:

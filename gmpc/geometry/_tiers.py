@@ -44,9 +44,13 @@ _mode: str | None = None
 _spent = 0.0  # seconds spent in small numpy fits so far
 _switched = False
 _warm: bool | None = None
+# Other kernel families (the minimum-zone kernels): each switches on its own, by the
+# same rule and the same account, once its own cache is known to be warm.
+_families: dict[str, bool] = {}
+_family_warm: dict[str, bool] = {}
 
 
-def _cache_is_warm() -> bool:
+def _cache_is_warm(kernels: str | None = None) -> bool:
     """Whether numba's disk cache already holds the small-fit kernels (no compile due).
 
     Looked up once, without importing numba: the index files numba writes next to the
@@ -54,17 +58,25 @@ def _cache_is_warm() -> bool:
     the switch wait longer, so a cache elsewhere is safely taken for a cold one.
     """
     global _warm
+    if kernels is not None and kernels != _KERNELS:
+        if kernels not in _family_warm:
+            _family_warm[kernels] = _index_found(kernels)
+        return _family_warm[kernels]
     if _warm is None:
-        from pathlib import Path
-
-        pattern = f"{_KERNELS}.*.nbi"
-        here = Path(__file__).resolve().parent / "__pycache__"
-        found = any(here.glob(pattern))
-        custom = os.environ.get("NUMBA_CACHE_DIR")
-        if not found and custom:
-            found = any(Path(custom).rglob(pattern))
-        _warm = found
+        _warm = _index_found(_KERNELS)
     return _warm
+
+
+def _index_found(kernels: str) -> bool:
+    from pathlib import Path
+
+    pattern = f"{kernels}.*.nbi"
+    here = Path(__file__).resolve().parent / "__pycache__"
+    found = any(here.glob(pattern))
+    custom = os.environ.get("NUMBA_CACHE_DIR")
+    if not found and custom:
+        found = any(Path(custom).rglob(pattern))
+    return found
 
 
 def mode() -> str:
@@ -81,9 +93,16 @@ def mode() -> str:
     return _mode
 
 
-def use_compiled() -> bool:
-    """Whether this small fit should run on the compiled kernels."""
+def use_compiled(kernels: str | None = None) -> bool:
+    """Whether this small fit should run on the compiled kernels of module `kernels`.
+
+    The default is the least-squares family; another family (its module's name, such
+    as ``"_minzone_kernels"``) switches by the same rule on the same account, but on
+    its own, since its disk cache may be cold while the least-squares one is warm.
+    """
     global _switched
+    if kernels is not None and kernels != _KERNELS:
+        return _family_switch(kernels)
     if _switched:
         return True
     m = mode()
@@ -97,6 +116,19 @@ def use_compiled() -> bool:
         if _spent < SWITCH_COST_COLD and not _cache_is_warm():
             return False
     _switched = True
+    return True
+
+
+def _family_switch(kernels: str) -> bool:
+    m = mode()
+    if m != "auto":
+        return m == "always"
+    if _families.get(kernels):
+        return True
+    cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
+    if _spent < cost or (_spent < SWITCH_COST_COLD and not _cache_is_warm(kernels)):
+        return False
+    _families[kernels] = True
     return True
 
 

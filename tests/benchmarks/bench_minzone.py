@@ -1,7 +1,8 @@
 """Minimum-zone roundness, straightness and flatness: gmpc's defaults against the LP and
 the seeds' algorithms, at n = 1e3, 1e4, 1e5 and 1e6, in one run.
 
-Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_minzone.py``. It pins BLAS to one
+Run as ``PYTHONPATH=$PWD python tests/benchmarks/bench_minzone.py`` (``... small``
+for the n = 100 table on both tiers of small fits alone). It pins BLAS to one
 thread (the goal is stated for one core), checks that every exact method returns the
 same zone, prints the table and writes it to docs/benchmarks.md.
 
@@ -215,7 +216,63 @@ def bench_size(n: int, rng: np.random.Generator) -> tuple[list[list[str]], float
     return rows, worst
 
 
+def small_table(rng: np.random.Generator) -> list[list[str]]:
+    """n = 100 on both tiers of small fits, each zone checked against another route."""
+    from tests.benchmarks._small_calls import on_tier
+    from tests.benchmarks.bench_circles import KINDS, profile
+
+    ring, (x, z, _), (plate, _, _) = data(100, rng)
+    cases = [("roundness", "lobed 4 um, r = 25 (this file's ring)", gmpc.fit_circle, ring,
+              "voronoi")]
+    cases += [("roundness", kind + ", r = 40", gmpc.fit_circle, profile(kind, 100, rng),
+               "voronoi") for kind in KINDS]
+    cases += [("straightness", "this file's line", gmpc.fit_line, np.column_stack([x, z]),
+               "rotating_calipers"),
+              ("flatness", "this file's 10 x 10 plate", gmpc.fit_plane, plate, "lp")]
+    rows = []
+    for form, name, fit, pts, other in cases:
+        def call(fit=fit, pts=pts):
+            return fit(pts, method="minimum_zone")
+        compiled, numpy_ = on_tier("compiled", call), on_tier("numpy", call)
+        ref = fit(pts, method="minimum_zone", algorithm=other).form_error
+        diff = max(abs(f().form_error - ref) / ref for f in (compiled, numpy_))
+        # The work was done: both tiers certified, and the zone equals the other route's.
+        assert compiled().certified and numpy_().certified and diff <= 1e-9, (name, diff)
+        t, tn = (1e3 * v for v in paired_medians([compiled, numpy_]))
+        rows.append([form, name, f"{t:.3f}", f"{tn:.3f}", f"{tn / t:.1f}x",
+                     other.replace("_", " "), f"{diff:.1e}", "yes" if t <= 0.3 else "no"])
+        print(rows[-1], flush=True)
+    return rows
+
+
+def small_main() -> None:
+    load = os.getloadavg()[0]
+    rows = small_table(np.random.default_rng(20261217))
+    table = markdown_table(["form", "profile (n = 100)", "compiled (ms)", "numpy tier (ms)",
+                            "numpy / compiled", "checked against", "largest rel. diff",
+                            "under 0.3 ms"], rows)
+    body = f"""## Minimum zone at n = 100 (`bench_minzone.py small`)
+
+Small minimum-zone fits (default `algorithm="exchange"`) on both tiers, in one run on
+{machine_line()}, BLAS pinned to one thread, load average {load:.1f} at the start.
+A process starts on the numpy tier and moves to the compiled one after its small fits
+have cost about as much as loading the kernels (docs/form-evaluation.md, "Small
+minimum-zone fits on two tiers"); "compiled" is that steady state. Medians of
+alternating samples (`paired_medians`). Every timed result was certified on both
+tiers, and its zone equalled another route's (the Voronoi diagrams for roundness,
+rotating calipers for straightness, the seed LP with HiGHS for flatness) to the
+relative difference shown. Goal (issue 12, section 4): under 0.3 ms each.
+
+{table}
+"""
+    print(body)
+    write_section("minzone-small", body)
+
+
 def main() -> None:
+    if sys.argv[1:] == ["small"]:
+        small_main()
+        return
     load = os.getloadavg()[0]
     rng = np.random.default_rng(20261214)
     rows = []

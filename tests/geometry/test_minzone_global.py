@@ -20,8 +20,19 @@ import numpy as np
 import pytest
 
 import gmpc
+from gmpc.geometry import _tiers
 
 from ._minzone_cases import brute_roundness, rel
+
+
+@pytest.fixture(autouse=True, params=["never", "always"])
+def tier(request):
+    """Every test on both tiers of small fits (GMPC_COMPILED=never and always)."""
+    saved = _tiers._mode
+    _tiers._mode = request.param
+    yield request.param
+    _tiers._mode = saved
+
 
 KINDS = ("partial_arc", "clusters", "outliers", "random_disc")
 CASES_PER_KIND = 1000

@@ -1,0 +1,695 @@
+"""Compiled minimum-zone roundness for small sets: the numpy algorithm, step for step.
+
+`circle_zone` runs what `_minzone_circle` does for ``algorithm="exchange"``: the
+exchange over a working set of extreme points, re-linearised at the exact centre
+until the reference repeats, the local certificate (on-boundary contacts, the
+sharpness of the alternation) and the cheap global proof (the polygon width bound and
+the annulus test of `prove_global_zone`). Whenever the numpy path would take a branch
+not written here (an exchange that cycles and needs the LP, ties among the contacts,
+a zone the annulus test does not settle, a singular centre system), it returns a
+non-zero status and numpy decides from the start: so a certified result from here was
+proven by the same test.
+
+Self-contained on purpose: numba's per-file cache does not see changes to kernels
+that a kernel calls in another module. Imported lazily (it imports numba).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._jit import jit
+
+__all__ = ["circle_zone"]
+
+_WORKING = 32
+_MAX_REFS = 100
+
+
+@jit
+def _solve(a, b, trans):
+    """X with a x = b (or a^T x = b), Gaussian elimination with partial pivoting.
+
+    Returns (x, ok); ok is False on an exactly zero pivot (where LAPACK raises).
+    """
+    m = a.shape[0]
+    w = np.empty((m, m))
+    for i in range(m):
+        for j in range(m):
+            w[i, j] = a[j, i] if trans else a[i, j]
+    x = b.copy()
+    for k in range(m):
+        p = k
+        big = abs(w[k, k])
+        for i in range(k + 1, m):
+            if abs(w[i, k]) > big:
+                big = abs(w[i, k])
+                p = i
+        if big == 0.0:
+            return x, False
+        if p != k:
+            for j in range(m):
+                w[k, j], w[p, j] = w[p, j], w[k, j]
+            x[k], x[p] = x[p], x[k]
+        for i in range(k + 1, m):
+            f = w[i, k] / w[k, k]
+            if f != 0.0:
+                for j in range(k + 1, m):
+                    w[i, j] -= f * w[k, j]
+                x[i] -= f * x[k]
+    for k in range(m - 1, -1, -1):
+        s = x[k]
+        for j in range(k + 1, m):
+            s -= w[k, j] * x[j]
+        x[k] = s / w[k, k]
+    return x, True
+
+
+@jit
+def _linearised(q, c):
+    """Rows [1, -u_i] and distances r_i of q about c."""
+    n = q.shape[0]
+    g = np.empty((n, 3))
+    r = np.empty(n)
+    for i in range(n):
+        dx, dy = q[i, 0] - c[0], q[i, 1] - c[1]
+        ri = math.sqrt(dx * dx + dy * dy)
+        s = ri if ri != 0.0 else 1.0
+        g[i, 0] = 1.0
+        g[i, 1] = -dx / s
+        g[i, 2] = -dy / s
+        r[i] = ri
+    return g, r
+
+
+@jit
+def _basis(g, idx, sgn):
+    m = idx.shape[0]
+    p = g.shape[1]
+    a = np.empty((m, p + 1))
+    for i in range(m):
+        for j in range(p):
+            a[i, j] = sgn[i] * g[idx[i], j]
+        a[i, p] = 1.0
+    return a
+
+
+@jit
+def _dual_feasible(g, idx, sgn):
+    a = _basis(g, idx, sgn)
+    e = np.zeros(a.shape[0])
+    e[-1] = 1.0
+    y, ok = _solve(a, e, True)
+    if not ok:
+        return False
+    for v in y:
+        if not math.isfinite(v) or v < -1e-12:
+            return False
+    return True
+
+
+@jit
+def _exchange(g, f, idx, sgn, tol, max_iter=500):
+    """Dual simplex as `chebyshev_exchange`; idx and sgn are updated in place.
+
+    Returns (theta, h, iterations, ok); ok is False where numpy would raise.
+    """
+    n, p = g.shape
+    m = p + 1
+    theta = np.zeros(p)
+    e = np.zeros(m)
+    e[-1] = 1.0
+    for it in range(1, max_iter + 1):
+        a = _basis(g, idx, sgn)
+        rhs = np.empty(m)
+        for i in range(m):
+            rhs[i] = sgn[i] * f[idx[i]]
+        x, ok = _solve(a, rhs, False)
+        if not ok:
+            return theta, 0.0, it, False
+        theta = x[:p].copy()
+        h = x[p]
+        k = 0
+        dk = 0.0
+        best = -1.0
+        for i in range(n):
+            s = 0.0
+            for j in range(p):
+                s += g[i, j] * theta[j]
+            d = f[i] - s
+            if abs(d) > best:
+                best = abs(d)
+                k = i
+                dk = d
+        if best - h <= tol:
+            return theta, h, it, True
+        sk = 1.0 if dk > 0 else -1.0
+        y, ok1 = _solve(a, e, True)
+        col = np.empty(m)
+        for j in range(p):
+            col[j] = sk * g[k, j]
+        col[p] = 1.0
+        w, ok2 = _solve(a, col, True)
+        if not (ok1 and ok2):
+            return theta, h, it, False
+        wmax = 0.0
+        for v in w:
+            wmax = max(wmax, abs(v))
+        lim = 1e-14 * max(1.0, wmax)
+        leave = -1
+        ratio = math.inf
+        for i in range(m):
+            if w[i] > lim:
+                t = max(y[i], 0.0) / w[i]
+                if t < ratio:
+                    ratio = t
+                    leave = i
+        if leave < 0:
+            return theta, h, it, False
+        idx[leave] = k
+        sgn[leave] = sk
+    return theta, 0.0, max_iter, False
+
+
+@jit
+def _circumcentre(a0, a1, b0, b1, c0, c1):
+    m = np.array([[2.0 * (b0 - a0), 2.0 * (b1 - a1)], [2.0 * (c0 - a0), 2.0 * (c1 - a1)]])
+    rhs = np.array([(b0 - a0) ** 2 + (b1 - a1) ** 2, (c0 - a0) ** 2 + (c1 - a1) ** 2])
+    x, ok = _solve(m, rhs, False)
+    x[0] += a0
+    x[1] += a1
+    return x, ok
+
+
+@jit
+def _exact_centre(q, idx, sgn, fx, fy):
+    """As `_minzone_circle._exact_centre`: 2+2 bisectors, or a 3-point circumcentre."""
+    up = [idx[k] for k in range(idx.shape[0]) if sgn[k] > 0]
+    lo = [idx[k] for k in range(idx.shape[0]) if sgn[k] < 0]
+    out = np.array([fx, fy])
+    if len(up) == 2 and len(lo) == 2:
+        a, b, c, d = q[up[0]], q[up[1]], q[lo[0]], q[lo[1]]
+        m = np.array([[2.0 * (b[0] - a[0]), 2.0 * (b[1] - a[1])],
+                      [2.0 * (d[0] - c[0]), 2.0 * (d[1] - c[1])]])
+        rhs = np.array([b[0] * b[0] + b[1] * b[1] - (a[0] * a[0] + a[1] * a[1]),
+                        d[0] * d[0] + d[1] * d[1] - (c[0] * c[0] + c[1] * c[1])])
+        x, ok = _solve(m, rhs, False)
+        return x if ok else out
+    three = up if len(up) == 3 else lo
+    if len(three) == 3:
+        a, b, c = q[three[0]], q[three[1]], q[three[2]]
+        x, ok = _circumcentre(a[0], a[1], b[0], b[1], c[0], c[1])
+        return x if ok else out
+    return out
+
+
+@jit
+def _angle_reference(q, c, idx, sgn):
+    """As `_angle_reference`: four points at quarter turns of angle. False if none."""
+    m = q.shape[0]
+    ang = np.empty(m)
+    for i in range(m):
+        ang[i] = math.atan2(q[i, 1] - c[1], q[i, 0] - c[0])
+    order = np.argsort(ang)
+    for k in range(4):
+        idx[k] = order[(k * m) // 4]
+        sgn[k] = 1.0 if k % 2 == 0 else -1.0
+    for a in range(4):
+        for b in range(a + 1, 4):
+            if idx[a] == idx[b]:
+                return False
+    g, _ = _linearised(q, c)
+    return _dual_feasible(g, idx, sgn)
+
+
+@jit
+def _key(idx, sgn):
+    order = np.argsort(idx)
+    out = np.empty(8)
+    for k in range(4):
+        out[2 * k] = idx[order[k]]
+        out[2 * k + 1] = sgn[order[k]]
+    return out
+
+
+@jit
+def _subset_zone(q, c, idx, sgn, have_ref, tol):
+    """As `_mz_subset` (exchange): (centre, iterations, status); idx/sgn updated."""
+    seen = np.empty((_MAX_REFS, 8))
+    total = 0
+    for n_seen in range(_MAX_REFS):
+        g, r = _linearised(q, c)
+        if not have_ref or not _dual_feasible(g, idx, sgn):
+            if not _angle_reference(q, c, idx, sgn):
+                return c, total, 2
+            have_ref = True
+        theta, _, it, ok = _exchange(g, r, idx, sgn, tol)
+        if not ok:
+            return c, total, 3
+        total += it
+        c = _exact_centre(q, idx, sgn, c[0] + theta[1], c[1] + theta[2])
+        key = _key(idx, sgn)
+        for s in range(n_seen):
+            same = True
+            for k in range(8):
+                if seen[s, k] != key[k]:
+                    same = False
+                    break
+            if same:
+                return c, total, 0
+        seen[n_seen] = key
+    return c, total, 4
+
+
+@jit
+def _dist(q, c):
+    r = np.empty(q.shape[0])
+    for i in range(q.shape[0]):
+        dx, dy = q[i, 0] - c[0], q[i, 1] - c[1]
+        r[i] = math.sqrt(dx * dx + dy * dy)
+    return r
+
+
+@jit
+def _extremes(r, k):
+    """Sorted indices of the k largest and k smallest r (all when 2 k >= n)."""
+    n = r.shape[0]
+    if 2 * k >= n:
+        return np.arange(n)
+    order = np.argsort(r)
+    return np.unique(np.concatenate((order[:k], order[n - k:])))
+
+
+@jit
+def _exchange_from(q, c, tol):
+    """As `_exchange_from` (exchange): (centre, idx, sgn, r, iterations, status)."""
+    r = _dist(q, c)
+    working = _extremes(r, _WORKING)
+    idx = np.zeros(4, dtype=np.int64)
+    sgn = np.zeros(4)
+    have = False
+    iters = 0
+    for _ in range(100):
+        local = np.searchsorted(working, idx)
+        c, it, status = _subset_zone(q[working], c, local, sgn, have, tol)
+        if status:
+            return c, idx, sgn, r, iters, status
+        have = True
+        iters += it
+        idx = working[local]
+        r = _dist(q, c)
+        hi_lim = -math.inf
+        lo_lim = math.inf
+        for k in range(4):
+            if sgn[k] > 0:
+                hi_lim = max(hi_lim, r[idx[k]])
+            else:
+                lo_lim = min(lo_lim, r[idx[k]])
+        if not (math.isfinite(hi_lim) and math.isfinite(lo_lim)):
+            return c, idx, sgn, r, iters, 5
+        excess = np.maximum(r - hi_lim, lo_lim - r)
+        bad = np.flatnonzero(excess > tol)
+        if bad.size == 0:
+            return c, idx, sgn, r, iters, 0
+        if bad.size > 64:
+            bad = bad[np.argsort(-excess[bad])[:64]]
+        working = np.unique(np.concatenate((working, bad)))
+    return c, idx, sgn, r, iters, 6
+
+
+@jit
+def _sharpness(lower, upper):
+    """As `_minzone_core.sharpness` for 2-D gradients (rows)."""
+    m = lower.shape[0] * upper.shape[0]
+    pts = np.empty((m, 2))
+    k = 0
+    for i in range(lower.shape[0]):
+        for j in range(upper.shape[0]):
+            pts[k, 0] = lower[i, 0] - upper[j, 0]
+            pts[k, 1] = lower[i, 1] - upper[j, 1]
+            k += 1
+    hull = _hull(pts)
+    h = hull.shape[0]
+    if h < 3:
+        return 0.0
+    best = math.inf
+    for e in range(h):
+        nx = (e + 1) % h
+        ex, ey = hull[nx, 0] - hull[e, 0], hull[nx, 1] - hull[e, 1]
+        d = (ex * (-hull[e, 1]) - ey * (-hull[e, 0])) / math.hypot(ex, ey)
+        best = min(best, d)
+    return max(0.0, best)
+
+
+@jit
+def _cross(o, a, b):
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+@jit
+def _hull(pts):
+    """Counter-clockwise hull vertices (monotone chain, as `_minzone_core._hull_2d`)."""
+    m = pts.shape[0]
+    # lexsort((y, x)): a stable sort by x after one by y.
+    by_y = np.argsort(pts[:, 1], kind="mergesort")
+    order = by_y[np.argsort(pts[by_y, 0], kind="mergesort")]
+    p = pts[order]
+    if m <= 2:
+        return p
+    out = np.empty((2 * m, 2))
+    k = 0
+    for i in range(m):
+        while k >= 2 and _cross(out[k - 2], out[k - 1], p[i]) <= 0:
+            k -= 1
+        out[k] = p[i]
+        k += 1
+    lower_end = k
+    start = k
+    for i in range(m - 1, -1, -1):
+        while k - start >= 2 and _cross(out[k - 2], out[k - 1], p[i]) <= 0:
+            k -= 1
+        out[k] = p[i]
+        k += 1
+    res = np.empty((lower_end - 1 + (k - start) - 1, 2))
+    j = 0
+    for i in range(lower_end - 1):
+        res[j] = out[i]
+        j += 1
+    for i in range(start, k - 1):
+        res[j] = out[i]
+        j += 1
+    return res
+
+
+@jit
+def _units(q, c, r, idx):
+    u = np.empty((idx.shape[0], 2))
+    for k in range(idx.shape[0]):
+        rr = r[idx[k]]
+        s = rr if rr != 0.0 else 1.0
+        u[k, 0] = (q[idx[k], 0] - c[0]) / s
+        u[k, 1] = (q[idx[k], 1] - c[1]) / s
+    return u
+
+
+@jit
+def _width_lower_bound(pts, k=16):
+    """As `_circle_common.polygon_width_lower_bound`."""
+    idx = np.empty(k, dtype=np.int64)
+    for a in range(k):
+        ang = a * (2.0 * math.pi / k)
+        cx, cy = math.cos(ang), math.sin(ang)
+        best = -math.inf
+        for i in range(pts.shape[0]):
+            v = pts[i, 0] * cx + pts[i, 1] * cy
+            if v > best:
+                best = v
+                idx[a] = i
+    keep = [idx[0]]
+    for a in range(1, k):
+        if idx[a] != idx[a - 1]:
+            keep.append(idx[a])
+    if len(keep) > 1 and keep[0] == keep[-1]:
+        keep.pop()
+    m = len(keep)
+    if m < 3:
+        return 0.0
+    best = math.inf
+    for e in range(m):
+        a, b = pts[keep[e]], pts[keep[(e + 1) % m]]
+        ex, ey = b[0] - a[0], b[1] - a[1]
+        length = math.hypot(ex, ey)
+        if length > 0:
+            far = 0.0
+            for j in range(m):
+                p = pts[keep[j]]
+                far = max(far, abs(ex * (p[1] - a[1]) - ey * (p[0] - a[0])))
+            best = min(best, far / length)
+    return best
+
+
+@jit
+def _annulus_clear(x, r_in, width, rho, reach, eta, k=64):
+    """As `_minzone_circle._annulus_clear`."""
+    n = x.shape[0]
+    d = np.empty(n)
+    u = np.empty((n, 2))
+    for i in range(n):
+        d[i] = math.sqrt(x[i, 0] * x[i, 0] + x[i, 1] * x[i, 1])
+        if d[i] <= 0.0:
+            return False
+        u[i, 0] = x[i, 0] / d[i]
+        u[i, 1] = x[i, 1] / d[i]
+    half = math.pi / k
+    shrink = 2.0 * math.sin(half / 2.0)
+    for a in range(k):
+        ang = (a + 0.5) * (2.0 * math.pi / k)
+        vx, vy = math.cos(ang), math.sin(ang)
+        i_min, j_max = 0, 0
+        p_min, p_max = math.inf, -math.inf
+        for t in range(n):
+            p = u[t, 0] * vx + u[t, 1] * vy
+            if p < p_min:
+                p_min = p
+                i_min = t
+            if p > p_max:
+                p_max = p
+                j_max = t
+        slope = p_max - p_min - math.hypot(u[j_max, 0] - u[i_min, 0],
+                                           u[j_max, 1] - u[i_min, 1]) * shrink
+        base = d[i_min] - d[j_max]
+        curv = 1.0 / (2.0 * d[j_max])
+        end = min(base + rho * slope - rho * rho * curv,
+                  base + reach * slope - reach * reach * curv)
+        if not end >= width - eta:
+            return False
+    return True
+
+
+@jit
+def _proof_subset(r):
+    n = r.shape[0]
+    if n <= 64:
+        return np.arange(n)
+    spread = np.empty(32, dtype=np.int64)
+    for k in range(32):
+        spread[k] = int(k * ((n - 1) / 31.0))
+    spread[31] = n - 1  # np.linspace ends exactly at its stop
+    return np.unique(np.concatenate((_extremes(r, 16), spread)))
+
+
+@jit
+def circle_zone(q, c0, tol):
+    """Minimum-zone roundness of the scaled 2-D points q from the start c0.
+
+    Returns (status, centre, reference indices, signs, distances, iterations,
+    sharpness). Status 0: the zone is a strict local minimum proven global by the
+    annulus test; any other status: the numpy path must decide (see the module).
+    """
+    c, idx, sgn, r, iters, status = _exchange_from(q, c0.copy(), tol)
+    kappa = 0.0
+    if status:
+        return status, c, idx, sgn, r, iters, kappa
+    r_in, r_out = r.min(), r.max()
+    if r_out - r_in <= 4 * tol:
+        return 9, c, idx, sgn, r, iters, kappa  # cocircular: numpy's note
+    n_up = 0
+    for k in range(4):
+        if sgn[k] > 0:
+            n_up += 1
+            on = abs(r[idx[k]] - r_out) <= 4 * tol
+        else:
+            on = abs(r[idx[k]] - r_in) <= 4 * tol
+        if not on:
+            return 10, c, idx, sgn, r, iters, kappa
+    if n_up == 0 or n_up == 4:
+        return 11, c, idx, sgn, r, iters, kappa
+    up = np.empty(n_up, dtype=np.int64)
+    lo = np.empty(4 - n_up, dtype=np.int64)
+    a = b = 0
+    for k in range(4):
+        if sgn[k] > 0:
+            up[a] = idx[k]
+            a += 1
+        else:
+            lo[b] = idx[k]
+            b += 1
+    kappa = _sharpness(_units(q, c, r, lo), _units(q, c, r, up))
+    if not kappa > 1e-12:
+        # Ties, or no alternation: numpy's tie rule and its search decide.
+        return 12, c, idx, sgn, r, iters, kappa
+    # prove_global_zone's first test: the annulus between the local radius and the
+    # reach of any better centre is clear.
+    width = r_out - r_in
+    eta = 8.0 * tol
+    radius = 2.0 * kappa * r_in
+    sub = _proof_subset(r)
+    pts = q[sub]
+    w_low = _width_lower_bound(pts)
+    if w_low <= width + eta:
+        return 13, c, idx, sgn, r, iters, kappa
+    reach = r_out + r_out * r_out / (2.0 * (w_low - width))
+    if radius >= reach:
+        return 0, c, idx, sgn, r, iters, kappa
+    x = np.empty_like(pts)
+    for i in range(pts.shape[0]):
+        x[i, 0] = pts[i, 0] - c[0]
+        x[i, 1] = pts[i, 1] - c[1]
+    if _annulus_clear(x, r_in, width, radius, reach, eta):
+        return 0, c, idx, sgn, r, iters, kappa
+    return 14, c, idx, sgn, r, iters, kappa
+
+
+@jit
+def _condition(idx, sgn, u):
+    """As `column_condition` of the reference rows [s, -s u, 1]: cyclic Jacobi on 4x4."""
+    m = idx.shape[0]
+    jac = np.empty((m, 4))
+    for k in range(m):
+        jac[k, 0] = sgn[k]
+        jac[k, 1] = -sgn[k] * u[k, 0]
+        jac[k, 2] = -sgn[k] * u[k, 1]
+        jac[k, 3] = 1.0
+    a = jac.T @ jac
+    norms = np.sqrt(np.diag(a).copy())
+    for i in range(4):
+        if norms[i] == 0.0:
+            norms[i] = 1.0
+    for i in range(4):
+        for j in range(4):
+            a[i, j] /= norms[i] * norms[j]
+    for _ in range(50):
+        off = 0.0
+        for i in range(4):
+            for j in range(i + 1, 4):
+                off += a[i, j] * a[i, j]
+        if off <= 1e-34:
+            break
+        for p in range(4):
+            for r in range(p + 1, 4):
+                if a[p, r] == 0.0:
+                    continue
+                theta = (a[r, r] - a[p, p]) / (2.0 * a[p, r])
+                t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                cs = 1.0 / math.sqrt(t * t + 1.0)
+                sn = t * cs
+                for k in range(4):
+                    akp, akr = a[k, p], a[k, r]
+                    a[k, p] = cs * akp - sn * akr
+                    a[k, r] = sn * akp + cs * akr
+                for k in range(4):
+                    apk, ark = a[p, k], a[r, k]
+                    a[p, k] = cs * apk - sn * ark
+                    a[r, k] = sn * apk + cs * ark
+    lo, hi = math.inf, -math.inf
+    for i in range(4):
+        lo = min(lo, a[i, i])
+        hi = max(hi, a[i, i])
+    if lo <= 0.0:
+        return math.inf
+    return math.sqrt(hi / lo)
+
+
+@jit
+def _kasa(q):
+    """Algebraic centre, least squares of |q|^2 = 2 c.q + k by normal equations.
+
+    q is centred and scaled, so they are well conditioned.
+    """
+    a = np.zeros((3, 3))
+    b = np.zeros(3)
+    for i in range(q.shape[0]):
+        x, y = q[i, 0], q[i, 1]
+        s = x * x + y * y
+        row = (x, y, 1.0)
+        for j in range(3):
+            b[j] += row[j] * s
+            for k in range(3):
+                a[j, k] += row[j] * row[k]
+    sol, ok = _solve(a, b, False)
+    return np.array([0.5 * sol[0], 0.5 * sol[1]]), ok
+
+
+@jit
+def circle_zone_2d(points):
+    """The whole roundness fit of (n, 2) points: frame, start, zone, proof, summary.
+
+    Returns (status, centre, reference indices, signs, deviations, info, iterations)
+    with info = (radius, inner, outer, rms, arc coverage, condition), all in input
+    units; the frame is `centre_and_scale`'s, and sets near its collinearity
+    threshold go to numpy (status 20), which raises or fits them.
+    """
+    n = points.shape[0]
+    q = np.empty((n, 2))
+    mx, my = 0.0, 0.0
+    for i in range(n):
+        q[i, 0] = points[i, 0] - points[0, 0]
+        q[i, 1] = points[i, 1] - points[0, 1]
+        mx += q[i, 0]
+        my += q[i, 1]
+    mx /= n
+    my /= n
+    ss = 0.0
+    for i in range(n):
+        q[i, 0] -= mx
+        q[i, 1] -= my
+        ss += q[i, 0] * q[i, 0] + q[i, 1] * q[i, 1]
+    scale = math.sqrt(ss / n)
+    if scale == 0.0:
+        scale = 1.0
+    sxx = sxy = syy = 0.0
+    big = 0.0
+    for i in range(n):
+        q[i, 0] /= scale
+        q[i, 1] /= scale
+        sxx += q[i, 0] * q[i, 0]
+        sxy += q[i, 0] * q[i, 1]
+        syy += q[i, 1] * q[i, 1]
+        big = max(big, abs(q[i, 0]), abs(q[i, 1]))
+    centroid = np.array([points[0, 0] + mx, points[0, 1] + my])
+    half, gap = 0.5 * (sxx + syy), math.hypot(0.5 * (sxx - syy), sxy)
+    w_small, w_big = half - gap, half + gap
+    idx = np.zeros(4, dtype=np.int64)
+    sgn = np.zeros(4)
+    info = np.zeros(6)
+    dev = np.empty(n)
+    if not w_small > 1e-16 * w_big or n < 4:
+        # (s1 / s0)^2 within 1e4 of FLAT^2: the numpy frame decides.
+        return 20, centroid, idx, sgn, dev, info, 0
+    tol = 8 * 16.0 * 2.220446049250313e-16 * max(big, 2.0 ** -1000)
+    c0, ok = _kasa(q)
+    if not ok:
+        return 21, centroid, idx, sgn, dev, info, 0
+    r0 = _dist(q, c0)
+    if r0.max() - r0.min() <= 4 * tol:
+        return 22, centroid, idx, sgn, dev, info, 0  # cocircular: numpy's note
+    status, c, idx, sgn, r, iters, _ = circle_zone(q, c0, tol)
+    if status:
+        return status, centroid, idx, sgn, dev, info, iters
+    u = _units(q, c, r, idx)
+    cond = _condition(idx, sgn, u)
+    lo, hi = math.inf, -math.inf
+    for i in range(n):
+        r[i] *= scale
+        lo = min(lo, r[i])
+        hi = max(hi, r[i])
+    radius = 0.5 * (lo + hi)
+    s2 = 0.0
+    for i in range(n):
+        dev[i] = r[i] - radius
+        s2 += dev[i] * dev[i]
+    ang = np.empty(n)
+    for i in range(n):
+        ang[i] = math.atan2(q[i, 1] - c[1], q[i, 0] - c[0]) % (2.0 * math.pi)
+    ang.sort()
+    widest = 2.0 * math.pi - (ang[-1] - ang[0])
+    for i in range(1, n):
+        widest = max(widest, ang[i] - ang[i - 1])
+    info[0], info[1], info[2] = radius, lo, hi
+    info[3] = math.sqrt(s2 / n)
+    info[4] = 2.0 * math.pi - widest
+    info[5] = cond
+    centre = np.array([centroid[0] + scale * c[0], centroid[1] + scale * c[1]])
+    return 0, centre, idx, sgn, dev, info, iters
