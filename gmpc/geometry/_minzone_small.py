@@ -48,9 +48,15 @@ def circle_zone_compiled(points: np.ndarray):
     from . import _minzone_kernels
 
     if points.shape[1] == 2:
-        status, centre, idx, sgn, dev, info, iters = _minzone_kernels.circle_zone_2d(points)
+        from . import _minzone_circle_kernels as frame
+
+        status, centroid, scale, q, c0, tol = frame.circle_frame(points)
         if status:
             return None
+        status, c, idx, sgn, r, iters, _ = _minzone_kernels.circle_zone(q, c0, tol)
+        if status:
+            return None
+        centre, dev, info = frame.circle_summary(q, c, r, idx, sgn, centroid, scale)
         radius, lo, hi, rms, cover, cond = info.tolist()
         return _CIRCLE(
             method="minimum_zone", algorithm=EXCHANGE_NAME, n_points=points.shape[0],

@@ -89,9 +89,10 @@ def _both(pts):
 
 def _compiled_answers(pts) -> bool:
     """Whether the compiled kernel settled the set itself (no hand-back to numpy)."""
-    from gmpc.geometry import _minzone_kernels
+    from gmpc.geometry import _minzone_circle_kernels, _minzone_kernels
 
-    return _minzone_kernels.circle_zone_2d(np.ascontiguousarray(pts))[0] == 0
+    status, _, _, q, c0, tol = _minzone_circle_kernels.circle_frame(np.ascontiguousarray(pts))
+    return status == 0 and _minzone_kernels.circle_zone(q, c0, tol)[0] == 0
 
 
 @pytest.mark.parametrize("kind", KINDS)
