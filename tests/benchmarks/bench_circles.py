@@ -231,15 +231,20 @@ def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
         first.append([name] + [f"{first_call_ms(name, pts, who):.2f}"
                                for who in ("auto", "always", "engeom")])
         print(rows[-1], first[-1], flush=True)
-    for name, call in (("minimum-zone roundness",
-                        lambda: gmpc.fit_circle(ring, method="minimum_zone")),
-                       ("minimum-zone straightness",
-                        lambda: gmpc.fit_line(line, method="minimum_zone")),
-                       ("minimum-zone flatness",
-                        lambda: gmpc.fit_plane(plate, method="minimum_zone"))):
-        assert call().certified
-        t = 1e3 * paired_medians([call])[0]
-        rows.append([name, f"{t:.3f}", "-", "-", "-", "-", "0.3 ms", _met(t <= 0.3)])
+    for name, fit, pts, other in (
+            ("minimum-zone roundness", gmpc.fit_circle, ring, "voronoi"),
+            ("minimum-zone straightness", gmpc.fit_line, line, "rotating_calipers"),
+            ("minimum-zone flatness", gmpc.fit_plane, plate, "lp")):
+        def call(fit=fit, pts=pts):
+            return fit(pts, method="minimum_zone")
+        compiled, numpy_ = on_tier("compiled", call), on_tier("numpy", call)
+        # The work was done: certified on both tiers, and the zone of another route.
+        ref = fit(pts, method="minimum_zone", algorithm=other).form_error
+        for f in (compiled, numpy_):
+            assert f().certified and abs(f().form_error - ref) <= 1e-9 * ref
+        t, tn = (1e3 * x for x in paired_medians([compiled, numpy_]))
+        rows.append([name, f"{t:.3f}", f"{tn:.3f}", "-", "-", "-", "0.3 ms",
+                     _met(t <= 0.3)])
         print(rows[-1], flush=True)
     return rows, first
 
@@ -277,7 +282,10 @@ LP: one linearised Chebyshev LP (HiGHS), a lower bound on the LP route. Goal: 50
 Small least-squares fits run on numpy first and move to compiled kernels once their
 time adds up to the one-off cost of loading those (docs/least-squares.md, "Small fits").
 "Compiled" is the steady state after that switch, "numpy" the tier before it; both
-returned engeom's radius (normal, for the plane) to 1e-9 in every timed row.
+returned engeom's radius (normal, for the plane) to 1e-9 in every timed row. The
+minimum-zone rows follow the same rule (docs/form-evaluation.md); on both tiers their
+zones were certified and equalled another route's (Voronoi diagrams, rotating
+calipers, the seed LP) to 1e-9.
 
 {markdown_table(["fit", "gmpc compiled (ms)", "gmpc numpy (ms)", "engeom (ms)",
                  "compiled / engeom", "numpy / engeom", "goal", "met"], small)}

@@ -254,3 +254,28 @@ def test_straightness_and_flatness_tiers_agree(kind):
             best = (brute_straightness if pts.shape[1] == 2 else brute_flatness)(pts)
             assert abs(b.form_error - best) <= 1e-9 * best + 256 * EPS * size
     print(f"{kind}: worst {worst:.2f} eps*size*cond")
+
+
+def test_each_kernel_family_waits_for_its_own_cold_cache(monkeypatch):
+    # The minimum-zone families share the account of small fits with least squares,
+    # but switch on their own: a cold cache of theirs waits for the compile budget even
+    # when least squares has already switched.
+    monkeypatch.setattr(_tiers, "_mode", "auto")
+    monkeypatch.setattr(_tiers, "_switched", True)
+    monkeypatch.setattr(_tiers, "_families", {})
+    monkeypatch.setattr(_tiers, "_family_warm", {"_minzone_kernels": False})
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_FRESH + 0.01)
+    assert _tiers.use_compiled()  # least squares, already switched
+    assert not _tiers.use_compiled("_minzone_kernels")
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_COLD)
+    assert _tiers.use_compiled("_minzone_kernels")
+    monkeypatch.setattr(_tiers, "_families", {})
+    monkeypatch.setattr(_tiers, "_family_warm", {"_minzone_kernels": True})
+    monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_FRESH + 0.01)
+    assert _tiers.use_compiled("_minzone_kernels")
+    monkeypatch.setattr(_tiers, "_spent", 0.0)
+    monkeypatch.setattr(_tiers, "_families", {})
+    assert not _tiers.use_compiled("_minzone_kernels")
+    monkeypatch.setattr(_tiers, "_mode", "never")
+    monkeypatch.setattr(_tiers, "_families", {"_minzone_kernels": True})
+    assert not _tiers.use_compiled("_minzone_kernels")
