@@ -14,7 +14,11 @@ __all__ = ["basis_matrix", "dual_weights", "is_dual_feasible"]
 
 def basis_matrix(g: np.ndarray, sign: np.ndarray) -> np.ndarray:
     """Rows s_i G_i with a last column of ones: the reference's system matrix."""
-    return np.column_stack([sign[:, None] * g, np.ones(sign.shape[0])])
+    m, p = g.shape
+    a = np.empty((m, p + 1))
+    np.multiply(sign[:, None], g, out=a[:, :p])
+    a[:, p] = 1.0
+    return a
 
 
 def dual_weights(g: np.ndarray, sign: np.ndarray) -> np.ndarray | None:

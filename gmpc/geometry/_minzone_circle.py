@@ -90,8 +90,11 @@ def _linearised(q: np.ndarray, c: np.ndarray):
     d = q - c
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
     safe = np.where(r == 0.0, 1.0, r)
-    u = d / safe[:, None]
-    return np.column_stack([np.ones(q.shape[0]), -u]), r
+    g = np.empty((q.shape[0], 3))
+    g[:, 0] = 1.0
+    np.divide(d, safe[:, None], out=g[:, 1:])
+    np.negative(g[:, 1:], out=g[:, 1:])
+    return g, r
 
 
 def _angle_reference(q: np.ndarray, c: np.ndarray) -> Reference | None:

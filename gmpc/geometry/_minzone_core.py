@@ -77,9 +77,14 @@ def chebyshev_exchange(g: np.ndarray, f: np.ndarray, ref: Reference, *, tol: flo
         if ad[k] - h <= tol:
             return theta, float(h), Reference(idx, sgn), it
         sk = 1.0 if d[k] > 0 else -1.0
-        y = np.linalg.solve(a.T, np.eye(a.shape[0])[-1])
-        col = np.concatenate([sk * g[k], [1.0]])
-        w = np.linalg.solve(a.T, col)
+        # The dual weights y and the entering column w in one factorisation of a^T
+        # (two right-hand sides: the same numbers as two solves, for one call).
+        rhs = np.zeros((a.shape[0], 2))
+        rhs[-1, 0] = 1.0
+        rhs[:-1, 1] = sk * g[k]
+        rhs[-1, 1] = 1.0
+        yw = np.linalg.solve(a.T, rhs)
+        y, w = yw[:, 0], yw[:, 1]
         pos = w > 1e-14 * max(1.0, float(np.abs(w).max()))
         if not pos.any():
             raise ConvergenceError(
