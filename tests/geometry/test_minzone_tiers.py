@@ -279,3 +279,21 @@ def test_each_kernel_family_waits_for_its_own_cold_cache(monkeypatch):
     monkeypatch.setattr(_tiers, "_mode", "never")
     monkeypatch.setattr(_tiers, "_families", {"_minzone_kernels": True})
     assert not _tiers.use_compiled("_minzone_kernels")
+
+
+def test_circles_in_space_agree_on_both_tiers():
+    # 3-D input is projected onto its least-squares plane (numpy), then the same kernel.
+    rng = np.random.default_rng(9900)
+    for _ in range(60):
+        flat = small_set("noisy_circle", rng)
+        pts = np.column_stack([flat, 1e-4 * rng.normal(size=flat.shape[0])])
+        q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        pts = pts @ q.T
+        a = on_tier("never", lambda pts=pts: gmpc.fit_circle(pts, method="minimum_zone"))
+        b = on_tier("always", lambda pts=pts: gmpc.fit_circle(pts, method="minimum_zone"))
+        size = float(np.abs(a.center).max()) + a.outer_radius
+        cond = max(a.condition_number, b.condition_number)
+        assert abs(a.form_error - b.form_error) <= ZONE_ULP * EPS * size * cond
+        assert a.certified == b.certified
+        assert sorted((c.index, c.role) for c in a.contacts) == \
+            sorted((c.index, c.role) for c in b.contacts)
