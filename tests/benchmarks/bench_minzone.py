@@ -261,7 +261,9 @@ minimum-zone fits on two tiers"); "compiled" is that steady state. Medians of
 alternating samples (`paired_medians`). Every timed result was certified on both
 tiers, and its zone equalled another route's (the Voronoi diagrams for roundness,
 rotating calipers for straightness, the seed LP with HiGHS for flatness) to the
-relative difference shown. Goal (issue 12, section 4): under 0.3 ms each.
+relative difference shown. Goal (issue 12, section 4): under 0.3 ms each. The machine
+was shared: the numpy tier's times moved by up to 8x between runs of this table (load
+6 to 7.5), the compiled ones by under 2x.
 
 {table}
 """
