@@ -42,7 +42,7 @@ from ._minzone_core import (
     spread_subset,
 )
 from ._minzone_lp import solve_seed_lp
-from ._minzone_small import SMALL, tiered_zone
+from ._minzone_small import COLD_FLAT, SMALL, tiered_zone
 from ._numerics import (
     centre_and_scale,
     column_condition,
@@ -376,7 +376,8 @@ def line_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Lin
     """Minimum-zone (Chebyshev) straightness of 2-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=LINE_ALGORITHMS)
     if algorithm == "exchange" and points.shape[0] <= SMALL:
-        return tiered_zone(_zone_compiled, _line_numpy, points, kernels=_KERNELS)
+        return tiered_zone(_zone_compiled, _line_numpy, points, kernels=_KERNELS,
+                           cold=COLD_FLAT)
     return _line_numpy(points, algorithm)
 
 
@@ -402,7 +403,8 @@ def plane_minimum_zone(points: np.ndarray, *, algorithm: str = "exchange") -> Pl
     """Minimum-zone (Chebyshev) flatness of 3-D points, orthogonal distances."""
     algorithm = check_option(algorithm, name="algorithm", choices=PLANE_ALGORITHMS)
     if algorithm == "exchange" and points.shape[0] <= SMALL:
-        return tiered_zone(_zone_compiled, _plane_numpy, points, kernels=_KERNELS)
+        return tiered_zone(_zone_compiled, _plane_numpy, points, kernels=_KERNELS,
+                           cold=COLD_FLAT)
     return _plane_numpy(points, algorithm)
 
 

@@ -19,21 +19,28 @@ from ._leastsq_small import SMALL
 from ._numerics import column_condition
 from ._results import CircleFit
 
-__all__ = ["KERNELS", "SMALL", "EXCHANGE_NAME", "tiered_zone", "circle_zone_compiled"]
+__all__ = ["KERNELS", "COLD_FLAT", "SMALL", "EXCHANGE_NAME", "tiered_zone", "circle_zone_compiled"]
 
 KERNELS = "_minzone_kernels"
+# Compiling the roundness kernels on a fresh install took 35 s on the 2-core
+# development machine (load 2.4) and 167 s at low priority under load 6-7; the
+# straightness and flatness kernels took 223 s beside that second figure, so about
+# 45 s at the first one's load. The switch waits that long while their cache is cold.
+COLD_CIRCLE = 35.0
+COLD_FLAT = 45.0
 EXCHANGE_NAME = "exchange (dual simplex on the linearised zone, exact 2+2 centre)"
 _CIRCLE = taking_ownership(CircleFit)
 
 
 def tiered_zone(compiled: Callable[[np.ndarray], object | None],
                 numpy_fit: Callable[[np.ndarray], object], points: np.ndarray, *,
-                kernels: str = KERNELS):
+                kernels: str = KERNELS, cold: float = COLD_CIRCLE):
     """Run a small minimum-zone fit compiled when the rule says so, else on numpy.
 
-    `kernels` names the kernel module, whose disk cache the rule looks for.
+    `kernels` names the kernel module, whose disk cache the rule looks for, and
+    `cold` its compile cost in seconds.
     """
-    if _tiers.use_compiled(kernels):
+    if _tiers.use_compiled(kernels, cold=cold):
         out = compiled(np.ascontiguousarray(points, dtype=np.float64))
         return numpy_fit(points) if out is None else out
     t0 = time.perf_counter()

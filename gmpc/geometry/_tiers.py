@@ -93,16 +93,17 @@ def mode() -> str:
     return _mode
 
 
-def use_compiled(kernels: str | None = None) -> bool:
+def use_compiled(kernels: str | None = None, *, cold: float | None = None) -> bool:
     """Whether this small fit should run on the compiled kernels of module `kernels`.
 
     The default is the least-squares family; another family (its module's name, such
     as ``"_minzone_kernels"``) switches by the same rule on the same account, but on
-    its own, since its disk cache may be cold while the least-squares one is warm.
+    its own, since its disk cache may be cold while the least-squares one is warm;
+    `cold` is that family's compile cost in seconds (default SWITCH_COST_COLD).
     """
     global _switched
     if kernels is not None and kernels != _KERNELS:
-        return _family_switch(kernels)
+        return _family_switch(kernels, SWITCH_COST_COLD if cold is None else cold)
     if _switched:
         return True
     m = mode()
@@ -119,14 +120,14 @@ def use_compiled(kernels: str | None = None) -> bool:
     return True
 
 
-def _family_switch(kernels: str) -> bool:
+def _family_switch(kernels: str, cold: float) -> bool:
     m = mode()
     if m != "auto":
         return m == "always"
     if _families.get(kernels):
         return True
     cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
-    if _spent < cost or (_spent < SWITCH_COST_COLD and not _cache_is_warm(kernels)):
+    if _spent < cost or (_spent < cold and not _cache_is_warm(kernels)):
         return False
     _families[kernels] = True
     return True

@@ -269,6 +269,11 @@ def test_each_kernel_family_waits_for_its_own_cold_cache(monkeypatch):
     assert not _tiers.use_compiled("_minzone_kernels")
     monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_COLD)
     assert _tiers.use_compiled("_minzone_kernels")
+    # A family with a longer compile waits for its own figure.
+    monkeypatch.setattr(_tiers, "_families", {})
+    assert not _tiers.use_compiled("_minzone_kernels", cold=35.0)
+    monkeypatch.setattr(_tiers, "_spent", 35.0)
+    assert _tiers.use_compiled("_minzone_kernels", cold=35.0)
     monkeypatch.setattr(_tiers, "_families", {})
     monkeypatch.setattr(_tiers, "_family_warm", {"_minzone_kernels": True})
     monkeypatch.setattr(_tiers, "_spent", _tiers.SWITCH_COST_FRESH + 0.01)
