@@ -36,7 +36,7 @@ SWITCH_COST_LOADED = 0.1
 # the plane's on the same machine. Charging the warm figure then would make the first
 # lot simulation on a fresh install pay 20 times its budget.
 SWITCH_COST_COLD = 19.0
-_KERNELS = "_leastsq_kernels"
+_KERNELS = ("_leastsq_kernels", "_axis_kernels")
 
 _MODES = ("auto", "always", "never")
 
@@ -50,7 +50,7 @@ _families: dict[str, bool] = {}
 _family_warm: dict[str, bool] = {}
 
 
-def _cache_is_warm(kernels: str | None = None) -> bool:
+def _cache_is_warm() -> bool:
     """Whether numba's disk cache already holds the small-fit kernels (no compile due).
 
     Looked up once, without importing numba: the index files numba writes next to the
@@ -58,25 +58,19 @@ def _cache_is_warm(kernels: str | None = None) -> bool:
     the switch wait longer, so a cache elsewhere is safely taken for a cold one.
     """
     global _warm
-    if kernels is not None and kernels != _KERNELS:
-        if kernels not in _family_warm:
-            _family_warm[kernels] = _index_found(kernels)
-        return _family_warm[kernels]
     if _warm is None:
-        _warm = _index_found(_KERNELS)
+        from pathlib import Path
+
+        here = Path(__file__).resolve().parent / "__pycache__"
+        custom = os.environ.get("NUMBA_CACHE_DIR")
+
+        def cached(module: str) -> bool:
+            pattern = f"{module}.*.nbi"
+            return any(here.glob(pattern)) or bool(custom) and any(
+                Path(custom).rglob(pattern))
+
+        _warm = all(cached(m) for m in _KERNELS)
     return _warm
-
-
-def _index_found(kernels: str) -> bool:
-    from pathlib import Path
-
-    pattern = f"{kernels}.*.nbi"
-    here = Path(__file__).resolve().parent / "__pycache__"
-    found = any(here.glob(pattern))
-    custom = os.environ.get("NUMBA_CACHE_DIR")
-    if not found and custom:
-        found = any(Path(custom).rglob(pattern))
-    return found
 
 
 def mode() -> str:
@@ -93,16 +87,29 @@ def mode() -> str:
     return _mode
 
 
-def use_compiled(kernels: str | None = None, *, cold: float | None = None) -> bool:
-    """Whether this small fit should run on the compiled kernels of module `kernels`.
+def _family_cache_is_warm(kernels: str) -> bool:
+    """`_cache_is_warm` for another family's kernel module (looked up once)."""
+    if kernels not in _family_warm:
+        from pathlib import Path
 
-    The default is the least-squares family; another family (its module's name, such
-    as ``"_minzone_kernels"``) switches by the same rule on the same account, but on
-    its own, since its disk cache may be cold while the least-squares one is warm;
-    `cold` is that family's compile cost in seconds (default SWITCH_COST_COLD).
+        pattern = f"{kernels}.*.nbi"
+        here = Path(__file__).resolve().parent / "__pycache__"
+        custom = os.environ.get("NUMBA_CACHE_DIR")
+        _family_warm[kernels] = any(here.glob(pattern)) or bool(custom) and any(
+            Path(custom).rglob(pattern))
+    return _family_warm[kernels]
+
+
+def use_compiled(kernels: str | None = None, *, cold: float | None = None) -> bool:
+    """Whether this small fit should run on the compiled kernels.
+
+    By default the least-squares family's; another family (its kernel module's name,
+    such as ``"_minzone_kernels"``) switches by the same rule on the same account,
+    but on its own, since its disk cache may be cold while the least-squares one is
+    warm; `cold` is that family's compile cost in seconds (default SWITCH_COST_COLD).
     """
     global _switched
-    if kernels is not None and kernels != _KERNELS:
+    if kernels is not None:
         return _family_switch(kernels, SWITCH_COST_COLD if cold is None else cold)
     if _switched:
         return True
@@ -127,7 +134,7 @@ def _family_switch(kernels: str, cold: float) -> bool:
     if _families.get(kernels):
         return True
     cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
-    if _spent < cost or (_spent < cold and not _cache_is_warm(kernels)):
+    if _spent < cost or (_spent < cold and not _family_cache_is_warm(kernels)):
         return False
     _families[kernels] = True
     return True

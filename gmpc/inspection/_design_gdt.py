@@ -5,7 +5,8 @@ the same axis) and ``symmetry`` (about the median plane of two inspected lines o
 opposite faces); a side-face line ``parallelism``,
 ``perpendicularity`` and ``angularity``, each to another inspected line, and ``profile``
 to one or two of them (see
-``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
+``docs/design-file.md``); a side-face plane's callouts are checked in
+:mod:`._design_planes`. Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
 :mod:`._gdt` evaluates; the datum names are checked once every entry is read.
 """
@@ -18,6 +19,7 @@ import numpy as np
 
 from .._config import Table
 from ._design import Characteristic, InspectFeature
+from ._design_planes import check_plane_callouts
 
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
@@ -152,6 +154,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
     for f, t in zip(inspect, tables, strict=True):
+        if f.kind == "plane":
+            check_plane_callouts(f, t, features)
+            continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "concentricity":
                 _check_coaxial(t, f, spec["datum"], features)
