@@ -19,7 +19,9 @@ plane layouts of the top (Hammersley or Halton). Besides ``flatness`` it may car
 
 The face is the whole side: its true value is taken over the full length and height,
 while the hits cover the band, so a taper's effect is read over the band only; the
-plan's Monte Carlo study carries that difference into U with the bias.
+plan's Monte Carlo study carries that difference into U with the bias. A defect
+(``[[process.defects]]``) is a disc anywhere wholly on the face, and the plan counts
+the band's hits that catch it with the design's probability.
 """
 
 from __future__ import annotations
@@ -31,7 +33,8 @@ import numpy as np
 from .._config import Table
 from ._design import SIDE_FACES, Characteristic, InspectFeature
 
-__all__ = ["is_side_plane", "read_side_plane", "side_plane_hits", "true_side_plane",
+__all__ = ["is_side_plane", "read_side_plane", "side_face_polygon", "side_plane_uv",
+           "side_plane_hits", "true_side_plane",
            "read_plane_profile", "check_plane_callouts", "plane_callout_values",
            "face_axes"]
 
@@ -77,18 +80,31 @@ def face_axes(f: InspectFeature, edge_frames):
             np.array([org[0], org[1], 0.0]), float(extent))
 
 
-def side_plane_hits(f: InspectFeature, n: int, edge_frames, order_path):
-    """The planned hits: (points, approaches), part frame, in visiting order."""
+def side_face_polygon(f: InspectFeature, edge_frames):
+    """The whole face in (along, depth) coordinates, where its defects may lie."""
+    from shapely.geometry import box
+
+    return box(0.0, 0.0, face_axes(f, edge_frames)[3], f.geometry["height"])
+
+
+def side_plane_uv(f: InspectFeature, n: int, edge_frames) -> np.ndarray:
+    """The planned hits in (along, depth) coordinates, in the layout's order."""
     from shapely.geometry import box
 
     from ..planning import face_points
 
-    normal, u, org, extent = face_axes(f, edge_frames)
     lo, hi = f.geometry["band"]
     m = f.margin
-    # The face in (along, depth) coordinates; face_points keeps the margin inside it,
-    # so the box is the band grown by the margin.
-    uv = face_points(box(0.0, lo - m, extent, hi + m), n, layout=f.layout, margin=m)
+    # face_points keeps the margin inside the polygon, so the box is the band grown by
+    # the margin.
+    return face_points(box(0.0, lo - m, face_axes(f, edge_frames)[3], hi + m), n,
+                       layout=f.layout, margin=m)
+
+
+def side_plane_hits(f: InspectFeature, n: int, edge_frames, order_path):
+    """The planned hits: (points, approaches), part frame, in visiting order."""
+    normal, u, org, extent = face_axes(f, edge_frames)
+    uv = side_plane_uv(f, n, edge_frames)
     uv = uv[order_path(uv)]
     pts = org[None, :] + uv[:, :1] * u[None, :] + uv[:, 1:] * _DOWN[None, :]
     return pts, np.tile(-normal, (len(pts), 1))
@@ -110,11 +126,23 @@ def true_side_plane(f: InspectFeature, sd, edge_frames, face_profile) -> np.ndar
     p = np.array([centre[0], centre[1], 0.0]) + sd.size * n
     a, d = np.meshgrid(np.linspace(0.0, extent, 61), np.linspace(0.0, g["height"], 25))
     a, d = a.ravel(), d.ravel()
+    if sd.defect is not None:
+        # The defect's centre and rings just inside and outside its edge.
+        uc, vc, r = sd.defect
+        ang = np.tile(np.linspace(0.0, 2 * math.pi, 8, endpoint=False), 2)
+        ring = np.concatenate([np.full(8, 0.9), np.full(8, 1.01)]) * r
+        a = np.concatenate([a, [uc], uc + ring * np.cos(ang)])
+        d = np.concatenate([d, [vc], vc + ring * np.sin(ang)])
+        keep = (a >= 0.0) & (a <= extent) & (d >= 0.0) & (d <= g["height"])
+        a, d = a[keep], d[keep]
     q0 = org[None, :] + a[:, None] * u[None, :] + d[:, None] * _DOWN[None, :]
     # Onto the face along its nominal normal, as the probe approaches it.
     s = ((p[None, :] - q0) @ n) / float(normal0 @ n)
     q = q0 + s[:, None] * normal0[None, :]
-    return q + face_profile(sd, a, extent)[:, None] * n[None, :]
+    dev = face_profile(sd, a, extent)
+    if sd.defect is not None:
+        dev = dev - sd.depth * (np.hypot(a - uc, d - vc) < r)
+    return q + dev[:, None] * n[None, :]
 
 
 # ----------------------------------------------------------------------------------

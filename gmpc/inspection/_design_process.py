@@ -73,9 +73,6 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                 raise dt.fail("width", f"must be less than the line's length ({length:g}), "
                               f"got {size:g}.")
         else:
-            if f.face != "top":
-                raise dt.fail("inspect", f"names {fname!r}, a plane on a side face: its "
-                              "defects are not modelled yet (give its points instead).")
             if dt.has("area") == dt.has("width"):
                 raise dt.error("a plane's defect needs exactly one of 'width' (the diameter "
                                "of the disc) or 'area'.", key=dt.key)

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import ConfigError, InvalidInputError
 from ._design import Design, InspectFeature
-from ._design_planes import is_side_plane, side_plane_hits
+from ._design_planes import is_side_plane, side_face_polygon, side_plane_hits, side_plane_uv
 from ._process import edge_frames, face_polygon
 from ._program import order_path
 
@@ -156,13 +156,13 @@ def plan_feature_points(design: Design, f: InspectFeature, threshold: float | No
             u = _edge_positions(n, extent, f.margin)
             pts, app = _edge_points(f, f.face, u)
             out.update(points=pts, approaches=app, edges=())
-        elif is_side_plane(f):
-            n = _need_points(design, f)
-            p, rule = None, f"N = {n} (given in the design; no defect is planned for)"
-            pts, app = side_plane_hits(f, n, edge_frames, order_path)
-            out.update(points=pts, approaches=app, edges=())
         elif f.kind == "plane":
-            face = face_polygon(f)
+            side = is_side_plane(f)
+            # A side face in (along, depth) coordinates; its hits lie in the band.
+            face = side_face_polygon(f, edge_frames) if side else face_polygon(f)
+
+            def hits_of(k: int) -> np.ndarray:
+                return side_plane_uv(f, k, edge_frames) if side else _face_hits(f, k, face)
             if spec is None:
                 n = _need_points(design, f)
                 p, rule = None, f"N = {n} (given in the design; no defect is planned for)"
@@ -171,20 +171,28 @@ def plan_feature_points(design: Design, f: InspectFeature, threshold: float | No
 
                 def p_of(k: int) -> float:
                     return detection_probability("plane", defect_area=area, face=face,
-                                                 hits=_face_hits(f, k, face), **law)
-                n = f.points or _planned_n(design, p_of, lambda: plan_points(
-                    "plane", defect_area=area, face=face, layout=f.layout, **law,
-                    **_rates(design)).n_points)
+                                                 hits=hits_of(k), **law)
+                # Planning's closed form spreads the hits over the whole face; a side
+                # face's band packs them closer, so its search starts low.
+                n = f.points or _planned_n(design, p_of, (lambda: 3) if side else (
+                    lambda: plan_points("plane", defect_area=area, face=face,
+                                        layout=f.layout, **law,
+                                        **_rates(design)).n_points))
                 p = p_of(n)
+                within = (f"the band {f.geometry['band'][0]:g} to "
+                          f"{f.geometry['band'][1]:g} deep, " if side else "")
                 rule = (f"smallest N with P(N) >= {target_probability(design):.6g}: "
-                        f"{f.layout} hits kept "
+                        f"{f.layout} hits kept {within}"
                         f"{f.margin:g} inside the face and its holes, P exact for a disc "
                         f"{spec.size:g} across anywhere wholly on the face; N = {n} gives "
                         f"P = {p:.6g}")
-            xy = _face_hits(f, n, face)
-            xy = xy[order_path(xy)]
-            pts = np.column_stack([xy, np.zeros(len(xy))])
-            app = np.tile([0.0, 0.0, -1.0], (len(xy), 1))
+            if side:
+                pts, app = side_plane_hits(f, n, edge_frames, order_path)
+            else:
+                xy = _face_hits(f, n, face)
+                xy = xy[order_path(xy)]
+                pts = np.column_stack([xy, np.zeros(len(xy))])
+                app = np.tile([0.0, 0.0, -1.0], (len(xy), 1))
             out.update(points=pts, approaches=app, edges=())
         else:
             n_edge = f.points

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import DegenerateGeometryError
 from ..geometry import evaluate_rectangle, fit_circle, fit_line, fit_plane
 from ._design import Design, InspectFeature
-from ._design_planes import is_side_plane, true_side_plane
+from ._design_planes import is_side_plane, side_face_polygon, true_side_plane
 from ._gdt import callout_values
 
 __all__ = ["PartDraw", "draw_part", "evaluate_feature", "edge_frames", "operator_entries"]
@@ -171,7 +171,8 @@ def _place_defect(design: Design, spec, surfaces: dict, rng: np.random.Generator
         import shapely
 
         r = spec.size / 2
-        region = face_polygon(f).buffer(-r, quad_segs=32)
+        face = side_face_polygon(f, edge_frames) if is_side_plane(f) else face_polygon(f)
+        region = face.buffer(-r, quad_segs=32)
         if region.is_empty:
             from ..errors import ConfigError
 

@@ -298,6 +298,34 @@ def test_lot_decides_the_plane_callouts():
     assert lot.decision == "reject"
 
 
+def _front_defect(d):
+    # A pit 0.3 across and 0.01 deep on 5 % of the parts, on the front face; its
+    # number of points is planned (detection probability 0.95, the design's).
+    _faces()(d)
+    d["process"]["defect_rate"] = 0.05
+    d["process"]["defects"] = [{"inspect": "FRONTF", "width": 0.3, "depth": 0.01}]
+    del d["inspect"][1]["points"]
+    del d["inspect"][1]["band"]  # the default: the face less its margins
+
+
+def test_a_side_plane_s_points_are_planned_for_its_defect():
+    design = _design(_front_defect)
+    plan = plan_inspection(design, runs=4)
+    front = plan.feature("FRONTF")
+    assert front.detection_probability >= 0.95
+    assert front.n_points > 10
+    hits = np.asarray(front.points)
+    margin = design.feature("FRONTF").margin
+    assert margin <= -hits[:, 2].max() and -hits[:, 2].min() <= H - margin
+    # The true face of a part with the pit: a perfect plane with a flat pit, whose
+    # minimum zone is the pit's depth; elsewhere on the part nothing changes.
+    part = draw_part(design, np.random.default_rng(3), defect=True, mean=True)
+    assert part.defect == "FRONTF"
+    assert part.truth["FRONTF.flatness"] == pytest.approx(0.01, abs=1e-9)
+    assert part.truth["FRONTF.perpendicularity"] == pytest.approx(0.01, abs=1e-9)
+    assert part.truth["LEFTF.perpendicularity"] == pytest.approx(0.0, abs=1e-9)
+
+
 def _set(index, key, value):
     def edit(d):
         d["inspect"][index][key] = value
@@ -333,11 +361,6 @@ def _taper_on_a_line(d):
     d["inspect"][2] = {"name": "LEFT", "kind": "line", "surface": "block.left",
                        "points": 6, "straightness": 0.002}
     d["inspect"][3]["profile"]["datums"] = ["FRONTF"]
-
-
-def _defect_on_a_side(d):
-    d["process"]["defect_rate"] = 0.01
-    d["process"]["defects"] = [{"inspect": "FRONTF", "width": 0.2, "depth": 0.01}]
 
 
 def _profile(datums):
@@ -398,8 +421,6 @@ def _profile_to_a_circle(d):
     (_set(1, "surface", "block.bottom"), "inspect[1].surface: must name a face of the "
                                          "block for a plane"),
     (_taper_on_a_line, "process.surfaces.block.left.taper: turns a side face"),
-    (_defect_on_a_side, "process.defects[0].inspect: names 'FRONTF', a plane on a side "
-                        "face"),
 ])
 def test_bad_plane_keys(edit, message):
     with pytest.raises(ConfigError, match=re.escape(message)):
