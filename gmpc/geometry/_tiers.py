@@ -32,10 +32,11 @@ __all__ = ["use_compiled", "charge", "mode"]
 SWITCH_COST_FRESH = 0.8
 SWITCH_COST_LOADED = 0.1
 # Before the kernels were ever compiled on this install (no numba cache index for them
-# yet) the switch compiles them: 15 s for the circle and sphere kernels and 3.4 s for
-# the plane's on the same machine. Charging the warm figure then would make the first
-# lot simulation on a fresh install pay 20 times its budget.
-SWITCH_COST_COLD = 19.0
+# yet) the switch compiles them: with the line kernel and the shared helpers, 24 s for
+# the line, 8 s for the plane and 30 s for the circle and sphere on the same machine
+# at load 4 (61 s in all; about half that on an idle core). Charging the warm figure
+# then would make the first lot simulation on a fresh install pay 40 times its budget.
+SWITCH_COST_COLD = 30.0
 _KERNELS = ("_leastsq_kernels", "_axis_kernels")
 
 _MODES = ("auto", "always", "never")

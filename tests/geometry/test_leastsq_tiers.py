@@ -242,7 +242,7 @@ def test_a_bad_setting_is_named(monkeypatch):
 
 
 def test_a_cold_cache_waits_for_the_compile_budget(monkeypatch):
-    # No cache index for the kernels yet: the switch would compile them (about 19 s),
+    # No cache index for the kernels yet: the switch would compile them (about 30 s),
     # so the rule waits until the small fits have cost that much.
     monkeypatch.setattr(_tiers, "_mode", "auto")
     monkeypatch.setattr(_tiers, "_switched", False)
