@@ -3,9 +3,10 @@
 `circle_frame` does for (n, 2) points what `Plane`, `kasa_start` and the cocircular
 test do on numpy; `circle_summary` what `circle_result` computes (deviations in input
 units, rms, arc coverage) and the contacts' condition number (`column_condition`).
-Called around `_minzone_kernels.circle_zone` by `_minzone_small`, not from it: each
-kernel module is self-contained, since numba's per-file cache does not see changes to
-kernels that a kernel calls in another module. Imported lazily (it imports numba).
+Called around `_minzone_kernels.circle_zone` by `_minzone_small`. The shared helpers
+live in `_minzone_kernel_common`, whose source is pinned below (numba's per-file cache
+does not see changes to kernels that a kernel calls in another module). Imported
+lazily (it imports numba).
 """
 
 from __future__ import annotations
@@ -15,6 +16,12 @@ import math
 import numpy as np
 
 from ._jit import jit
+from ._minzone_kernel_common import (
+    condition as _condition,
+)
+
+# The helpers' source, pinned (see `_minzone_kernel_common`).
+_PINNED = {"_minzone_kernel_common": "03211365bc63"}
 
 __all__ = ["circle_frame", "circle_summary"]
 
@@ -115,56 +122,6 @@ def circle_frame(points):
 
 
 @jit
-def _condition(idx, sgn, u):
-    """As `column_condition` of the reference rows [s, -s u, 1]: cyclic Jacobi on 4x4."""
-    m = idx.shape[0]
-    jac = np.empty((m, 4))
-    for k in range(m):
-        jac[k, 0] = sgn[k]
-        jac[k, 1] = -sgn[k] * u[k, 0]
-        jac[k, 2] = -sgn[k] * u[k, 1]
-        jac[k, 3] = 1.0
-    a = jac.T @ jac
-    norms = np.sqrt(np.diag(a).copy())
-    for i in range(4):
-        if norms[i] == 0.0:
-            norms[i] = 1.0
-    for i in range(4):
-        for j in range(4):
-            a[i, j] /= norms[i] * norms[j]
-    for _ in range(50):
-        off = 0.0
-        for i in range(4):
-            for j in range(i + 1, 4):
-                off += a[i, j] * a[i, j]
-        if off <= 1e-34:
-            break
-        for p in range(4):
-            for r in range(p + 1, 4):
-                if a[p, r] == 0.0:
-                    continue
-                theta = (a[r, r] - a[p, p]) / (2.0 * a[p, r])
-                t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                cs = 1.0 / math.sqrt(t * t + 1.0)
-                sn = t * cs
-                for k in range(4):
-                    akp, akr = a[k, p], a[k, r]
-                    a[k, p] = cs * akp - sn * akr
-                    a[k, r] = sn * akp + cs * akr
-                for k in range(4):
-                    apk, ark = a[p, k], a[r, k]
-                    a[p, k] = cs * apk - sn * ark
-                    a[r, k] = sn * apk + cs * ark
-    lo, hi = math.inf, -math.inf
-    for i in range(4):
-        lo = min(lo, a[i, i])
-        hi = max(hi, a[i, i])
-    if lo <= 0.0:
-        return math.inf
-    return math.sqrt(hi / lo)
-
-
-@jit
 def circle_summary(q, c, r, idx, sgn, centroid, scale):
     """The result's numbers at centre c of the scaled points q (distances r).
 
@@ -177,7 +134,13 @@ def circle_summary(q, c, r, idx, sgn, centroid, scale):
         u[k, 0] = (q[idx[k], 0] - c[0]) / r[idx[k]]
         u[k, 1] = (q[idx[k], 1] - c[1]) / r[idx[k]]
     info = np.empty(6)
-    info[5] = _condition(idx, sgn, u)
+    jac = np.empty((4, 4))
+    for k in range(4):
+        jac[k, 0] = sgn[k]
+        jac[k, 1] = -sgn[k] * u[k, 0]
+        jac[k, 2] = -sgn[k] * u[k, 1]
+        jac[k, 3] = 1.0
+    info[5] = _condition(jac)
     rr = r * scale
     lo, hi = rr.min(), rr.max()
     radius = 0.5 * (lo + hi)

@@ -10,8 +10,9 @@ a zone the annulus test does not settle, a singular centre system), it returns a
 non-zero status and numpy decides from the start: so a certified result from here was
 proven by the same test.
 
-Self-contained on purpose: numba's per-file cache does not see changes to kernels
-that a kernel calls in another module. Imported lazily (it imports numba).
+The solver and hull are `_minzone_kernel_common`'s, whose source is pinned below
+(numba's per-file cache does not see changes to kernels that a kernel calls in another
+module). Imported lazily (it imports numba).
 """
 
 from __future__ import annotations
@@ -21,50 +22,19 @@ import math
 import numpy as np
 
 from ._jit import jit
+from ._minzone_kernel_common import dual_feasible as _dual_feasible
+from ._minzone_kernel_common import exchange as _exchange
+from ._minzone_kernel_common import extremes as _extremes
+from ._minzone_kernel_common import hull as _hull
+from ._minzone_kernel_common import solve as _solve
+
+# The helpers' source, pinned (see `_minzone_kernel_common`).
+_PINNED = {"_minzone_kernel_common": "03211365bc63"}
 
 __all__ = ["circle_zone"]
 
 _WORKING = 32
 _MAX_REFS = 100
-
-
-@jit
-def _solve(a, b, trans):
-    """X with a x = b (or a^T x = b), Gaussian elimination with partial pivoting.
-
-    Returns (x, ok); ok is False on an exactly zero pivot (where LAPACK raises).
-    """
-    m = a.shape[0]
-    w = np.empty((m, m))
-    for i in range(m):
-        for j in range(m):
-            w[i, j] = a[j, i] if trans else a[i, j]
-    x = b.copy()
-    for k in range(m):
-        p = k
-        big = abs(w[k, k])
-        for i in range(k + 1, m):
-            if abs(w[i, k]) > big:
-                big = abs(w[i, k])
-                p = i
-        if big == 0.0:
-            return x, False
-        if p != k:
-            for j in range(m):
-                w[k, j], w[p, j] = w[p, j], w[k, j]
-            x[k], x[p] = x[p], x[k]
-        for i in range(k + 1, m):
-            f = w[i, k] / w[k, k]
-            if f != 0.0:
-                for j in range(k + 1, m):
-                    w[i, j] -= f * w[k, j]
-                x[i] -= f * x[k]
-    for k in range(m - 1, -1, -1):
-        s = x[k]
-        for j in range(k + 1, m):
-            s -= w[k, j] * x[j]
-        x[k] = s / w[k, k]
-    return x, True
 
 
 @jit
@@ -82,95 +52,6 @@ def _linearised(q, c):
         g[i, 2] = -dy / s
         r[i] = ri
     return g, r
-
-
-@jit
-def _basis(g, idx, sgn):
-    m = idx.shape[0]
-    p = g.shape[1]
-    a = np.empty((m, p + 1))
-    for i in range(m):
-        for j in range(p):
-            a[i, j] = sgn[i] * g[idx[i], j]
-        a[i, p] = 1.0
-    return a
-
-
-@jit
-def _dual_feasible(g, idx, sgn):
-    a = _basis(g, idx, sgn)
-    e = np.zeros(a.shape[0])
-    e[-1] = 1.0
-    y, ok = _solve(a, e, True)
-    if not ok:
-        return False
-    for v in y:
-        if not math.isfinite(v) or v < -1e-12:
-            return False
-    return True
-
-
-@jit
-def _exchange(g, f, idx, sgn, tol, max_iter=500):
-    """Dual simplex as `chebyshev_exchange`; idx and sgn are updated in place.
-
-    Returns (theta, h, iterations, ok); ok is False where numpy would raise.
-    """
-    n, p = g.shape
-    m = p + 1
-    theta = np.zeros(p)
-    e = np.zeros(m)
-    e[-1] = 1.0
-    for it in range(1, max_iter + 1):
-        a = _basis(g, idx, sgn)
-        rhs = np.empty(m)
-        for i in range(m):
-            rhs[i] = sgn[i] * f[idx[i]]
-        x, ok = _solve(a, rhs, False)
-        if not ok:
-            return theta, 0.0, it, False
-        theta = x[:p].copy()
-        h = x[p]
-        k = 0
-        dk = 0.0
-        best = -1.0
-        for i in range(n):
-            s = 0.0
-            for j in range(p):
-                s += g[i, j] * theta[j]
-            d = f[i] - s
-            if abs(d) > best:
-                best = abs(d)
-                k = i
-                dk = d
-        if best - h <= tol:
-            return theta, h, it, True
-        sk = 1.0 if dk > 0 else -1.0
-        y, ok1 = _solve(a, e, True)
-        col = np.empty(m)
-        for j in range(p):
-            col[j] = sk * g[k, j]
-        col[p] = 1.0
-        w, ok2 = _solve(a, col, True)
-        if not (ok1 and ok2):
-            return theta, h, it, False
-        wmax = 0.0
-        for v in w:
-            wmax = max(wmax, abs(v))
-        lim = 1e-14 * max(1.0, wmax)
-        leave = -1
-        ratio = math.inf
-        for i in range(m):
-            if w[i] > lim:
-                t = max(y[i], 0.0) / w[i]
-                if t < ratio:
-                    ratio = t
-                    leave = i
-        if leave < 0:
-            return theta, h, it, False
-        idx[leave] = k
-        sgn[leave] = sk
-    return theta, 0.0, max_iter, False
 
 
 @jit
@@ -273,16 +154,6 @@ def _dist(q, c):
 
 
 @jit
-def _extremes(r, k):
-    """Sorted indices of the k largest and k smallest r (all when 2 k >= n)."""
-    n = r.shape[0]
-    if 2 * k >= n:
-        return np.arange(n)
-    order = np.argsort(r)
-    return np.unique(np.concatenate((order[:k], order[n - k:])))
-
-
-@jit
 def _exchange_from(q, c, tol):
     """As `_exchange_from` (exchange): (centre, idx, sgn, r, iterations, status)."""
     r = _dist(q, c)
@@ -341,46 +212,6 @@ def _sharpness(lower, upper):
         d = (ex * (-hull[e, 1]) - ey * (-hull[e, 0])) / math.hypot(ex, ey)
         best = min(best, d)
     return max(0.0, best)
-
-
-@jit
-def _cross(o, a, b):
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-
-@jit
-def _hull(pts):
-    """Counter-clockwise hull vertices (monotone chain, as `_minzone_core._hull_2d`)."""
-    m = pts.shape[0]
-    # lexsort((y, x)): a stable sort by x after one by y.
-    by_y = np.argsort(pts[:, 1], kind="mergesort")
-    order = by_y[np.argsort(pts[by_y, 0], kind="mergesort")]
-    p = pts[order]
-    if m <= 2:
-        return p
-    out = np.empty((2 * m, 2))
-    k = 0
-    for i in range(m):
-        while k >= 2 and _cross(out[k - 2], out[k - 1], p[i]) <= 0:
-            k -= 1
-        out[k] = p[i]
-        k += 1
-    lower_end = k
-    start = k
-    for i in range(m - 1, -1, -1):
-        while k - start >= 2 and _cross(out[k - 2], out[k - 1], p[i]) <= 0:
-            k -= 1
-        out[k] = p[i]
-        k += 1
-    res = np.empty((lower_end - 1 + (k - start) - 1, 2))
-    j = 0
-    for i in range(lower_end - 1):
-        res[j] = out[i]
-        j += 1
-    for i in range(start, k - 1):
-        res[j] = out[i]
-        j += 1
-    return res
 
 
 @jit
