@@ -148,7 +148,10 @@ def _read_round_common(t: Table):
     taper = t.angle("taper", default=0.0)
     if abs(taper) >= math.radians(45.0):
         raise t.fail("taper", f"must be within +-45 degrees, got {math.degrees(taper):.6g}.")
-    return center, radius, taper
+    tilt = np.radians(t.vector("tilt", 2, default=[0.0, 0.0]))
+    if np.any(np.abs(tilt) > math.radians(20.0)):
+        raise t.fail("tilt", f"must be within +-20 degrees, got {np.degrees(tilt).tolist()}.")
+    return center, radius, taper, (float(tilt[0]), float(tilt[1]))
 
 
 def _check_probe_fits(t: Table, key: str, radius: float, ctx: ReadContext, what: str):
@@ -158,7 +161,7 @@ def _check_probe_fits(t: Table, key: str, radius: float, ctx: ReadContext, what:
 
 
 def _read_bore(t: Table, name: str, ctx: ReadContext) -> Bore:
-    center, radius, taper = _read_round_common(t)
+    center, radius, taper, tilt = _read_round_common(t)
     depth = t.real("depth", positive=True)
     top = t.real("top", default=0.0)
     through = t.boolean("through", default=False)
@@ -169,16 +172,16 @@ def _read_bore(t: Table, name: str, ctx: ReadContext) -> Bore:
                      f"is not larger than the probe radius ({ctx.probe_radius:g}).")
     form = read_form(t, "circle", radius=radius, inner=True)
     return Bore(name, center=center, top=top, radius=radius, depth=depth, taper=taper,
-                through=through, form=form)
+                through=through, form=form, tilt=tilt)
 
 
 def _read_boss(t: Table, name: str, ctx: ReadContext) -> Boss:
-    center, radius, taper = _read_round_common(t)
+    center, radius, taper, tilt = _read_round_common(t)
     height = t.real("height", positive=True)
     base = t.real("base", default=0.0)
     form = read_form(t, "circle", radius=radius)
     return Boss(name, center=center, base=base, radius=radius, height=height, taper=taper,
-                form=form)
+                form=form, tilt=tilt)
 
 
 def _read_sphere(t: Table, name: str, ctx: ReadContext) -> Sphere:

@@ -318,18 +318,41 @@ class PlanePatch(Feature):
                      approach=-self.normal) for t, f in zip(ang, frac, strict=True)]
 
 
-class _Round(Feature):
-    """Shared parts of bores and bosses: axis along +z through (x, y) at z = top."""
+def tilt_frame(tilt) -> np.ndarray | None:
+    """The local axes (columns x, y, axis) of a round feature tilted about x, then y.
 
-    def __init__(self, name, *, center, top, radius, length, taper, form: Form, inner):
+    None for no tilt, so an upright feature keeps the exact arithmetic of the +z axis.
+    """
+    ax, ay = (float(a) for a in tilt)
+    if ax == 0.0 and ay == 0.0:
+        return None
+    return _rot_y(ay) @ _rot_x(ax)
+
+
+class _Round(Feature):
+    """Shared parts of bores and bosses: axis along +z through (x, y) at z = top.
+
+    `tilt` ((about x, about y), radians) turns the axis about the point (x, y, top):
+    the rotation about x first, then about y.
+    """
+
+    def __init__(self, name, *, center, top, radius, length, taper, form: Form, inner,
+                 tilt=(0.0, 0.0)):
         super().__init__(name)
         self.center = np.asarray(center, dtype=float)
         self.top, self.radius, self.length, self.taper = top, radius, length, taper
         q = np.array([center[0], center[1], top])
         k = math.tan(taper) * (1.0 if inner else -1.0)
         self.k = k
-        self._wall = ConeSurface(q, radius, k, inner, (-length, 0.0), form)
+        self.tilt = (float(tilt[0]), float(tilt[1]))
+        self.frame = tilt_frame(self.tilt)
+        self.axis = Z_AXIS.copy() if self.frame is None else self.frame[:, 2].copy()
+        self._wall = ConeSurface(q, radius, k, inner, (-length, 0.0), form, self.frame)
         self._q = q
+
+    def _local(self, v: np.ndarray) -> np.ndarray:
+        """A local vector (x, y, along the axis) in the part frame."""
+        return v if self.frame is None else self.frame @ v
 
     def radius_at(self, h: float) -> float:
         """The nominal radius at height h above the top (h <= 0)."""
@@ -342,33 +365,35 @@ class _Round(Feature):
             ang = ang[::-1]
         out = []
         for t, d in zip(ang, rng.uniform(lo, hi, n), strict=True):
-            e = np.array([math.cos(t), math.sin(t), 0.0])
+            e = self._local(np.array([math.cos(t), math.sin(t), 0.0]))
             rad = self.radius_at(-d)
-            point = self._q + rad * e - d * Z_AXIS
+            point = self._q + rad * e - d * self.axis
             out.append(Spot(point=point, approach=e if inner else -e))
         return out
 
 
 class Bore(_Round):
-    """A bore (hole) with its axis along +z, open at the top."""
+    """A bore (hole) with its axis along +z (or tilted), open at the top."""
 
-    def __init__(self, name, *, center, top, radius, depth, taper, through, form: Form):
+    def __init__(self, name, *, center, top, radius, depth, taper, through, form: Form,
+                 tilt=(0.0, 0.0)):
         super().__init__(name, center=center, top=top, radius=radius, length=depth,
-                         taper=taper, form=form, inner=True)
+                         taper=taper, form=form, inner=True, tilt=tilt)
         self.additive = False
         self.through = through
         self.faces = ("wall",) if through else ("wall", "floor")
         self.depth = depth
         if not through:
             rb = self.radius_at(-depth)
-            cxy = self._q.copy()
-            cxy[2] = top - depth
+            cxy = self._q - depth * self.axis
+            ex, ey = self._local(np.eye(3)[0]), self._local(np.eye(3)[1])
+            axis = self.axis
 
             def valid(foot):
-                return math.hypot(foot[0] - cxy[0], foot[1] - cxy[1]) <= rb * (1 + 1e-12)
+                rel = foot - cxy
+                return float(np.linalg.norm(rel - (rel @ axis) * axis)) <= rb * (1 + 1e-12)
 
-            self._floor = PlaneSurface(cxy, Z_AXIS.copy(), np.eye(3)[0], np.eye(3)[1],
-                                        cxy, Form("face"), valid)
+            self._floor = PlaneSurface(cxy, axis.copy(), ex, ey, cxy, Form("face"), valid)
 
     def touch(self, c0, a, r, t_max, z):
         out = self._touch_from(self._wall, c0, a, r, t_max, z, "wall")
@@ -378,6 +403,8 @@ class Bore(_Round):
 
     def removes(self, points):
         rel = points - self._q
+        if self.frame is not None:
+            rel = rel @ self.frame
         h = rel[:, 2]
         tol = 1e-9 * (1.0 + self.radius + self.depth)
         inside_h = (h <= tol) & (h >= -self.depth - tol)
@@ -389,21 +416,27 @@ class Bore(_Round):
 
 
 class Boss(_Round):
-    """A boss (cylindrical stud) with its axis along +z, standing on z = base."""
+    """A boss (cylindrical stud) with its axis along +z (or tilted), standing on z = base.
 
-    def __init__(self, name, *, center, base, radius, height, taper, form: Form):
+    A tilt turns it about the centre of its top.
+    """
+
+    def __init__(self, name, *, center, base, radius, height, taper, form: Form,
+                 tilt=(0.0, 0.0)):
         super().__init__(name, center=center, top=base + height, radius=radius,
-                         length=height, taper=taper, form=form, inner=False)
+                         length=height, taper=taper, form=form, inner=False, tilt=tilt)
         self.base, self.height = base, height
         self.faces = ("wall", "top")
         self.hole_radius = 0.0  # set by Part when a coaxial bore opens in the top
         cap = self._q.copy()
+        axis = self.axis
 
         def valid(foot):
-            return math.hypot(foot[0] - cap[0], foot[1] - cap[1]) <= radius * (1 + 1e-12)
+            rel = foot - cap
+            return float(np.linalg.norm(rel - (rel @ axis) * axis)) <= radius * (1 + 1e-12)
 
-        self._cap = PlaneSurface(cap, Z_AXIS.copy(), np.eye(3)[0], np.eye(3)[1], cap,
-                                  Form("face"), valid)
+        self._cap = PlaneSurface(cap, axis.copy(), self._local(np.eye(3)[0]),
+                                 self._local(np.eye(3)[1]), cap, Form("face"), valid)
 
     def touch(self, c0, a, r, t_max, z):
         return (self._touch_from(self._wall, c0, a, r, t_max, z, "wall")
@@ -419,8 +452,9 @@ class Boss(_Round):
             lo = inner + r + margin * width if self.hole_radius else inner
             hi = max(self.radius - r - margin * width, lo)
             rad = rng.uniform(lo, hi, n)
-            return [Spot(point=self._q + f * np.array([math.cos(t), math.sin(t), 0.0]),
-                         approach=-Z_AXIS) for t, f in zip(ang, rad, strict=True)]
+            return [Spot(point=self._q + f * self._local(np.array([math.cos(t), math.sin(t),
+                                                                    0.0])),
+                         approach=-self.axis) for t, f in zip(ang, rad, strict=True)]
         return self._spots_round(n, rng, r=r, band=band, order=order, inner=False)
 
 

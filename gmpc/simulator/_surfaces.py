@@ -159,21 +159,30 @@ class PlaneSurface(Surface):
 
 
 class ConeSurface(Surface):
-    """rho = r0 + k h about the axis (q, +z); a bore if `inner`."""
+    """rho = r0 + k h about the axis (q, w); a bore if `inner`.
 
-    def __init__(self, q, r0, k, inner, h_range, form: Form):
+    `frame` is None for the axis +z (theta from +x), or a rotation matrix whose
+    columns are the local x, y and axis w: a tilted bore or boss, theta measured from
+    the tilted x.
+    """
+
+    def __init__(self, q, r0, k, inner, h_range, form: Form, frame=None):
         self.q, self.r0, self.k, self.inner = q, r0, k, inner
         self.h_lo, self.h_hi = h_range
         self.s = math.sqrt(1.0 + k * k)
         self.form = form
+        self.frame = None if frame is None else np.asarray(frame, dtype=float)
+        self.w = Z_AXIS if frame is None else self.frame[:, 2].copy()
 
     def band(self, c0, a, dist):
         shift = dist * self.s
         r0 = self.r0 - shift if self.inner else self.r0 + shift
-        return cone_band(c0, a, self.q, Z_AXIS, r0, self.k, inner=self.inner)
+        return cone_band(c0, a, self.q, self.w, r0, self.k, inner=self.inner)
 
     def measure(self, c, full=True):
         rel = c - self.q
+        if self.frame is not None:
+            rel = rel @ self.frame  # local coordinates
         h = rel[:, 2]
         x, y = rel[:, 0], rel[:, 1]
         rho = np.hypot(x, y)
@@ -187,17 +196,21 @@ class ConeSurface(Surface):
         rho_f = rho - off / s
         h_f = h + off * k / s
         foot = np.empty_like(c)
-        foot[:, 0] = self.q[0] + rho_f * ex
-        foot[:, 1] = self.q[1] + rho_f * ey
-        foot[:, 2] = self.q[2] + h_f
         nrm = np.empty_like(c)
-        nrm[:, 0], nrm[:, 1], nrm[:, 2] = ex / s, ey / s, -k / s
+        if self.frame is None:
+            foot[:, 0] = self.q[0] + rho_f * ex
+            foot[:, 1] = self.q[1] + rho_f * ey
+            foot[:, 2] = self.q[2] + h_f
+            nrm[:, 0], nrm[:, 1], nrm[:, 2] = ex / s, ey / s, -k / s
+        else:
+            foot[:] = self.q + np.column_stack([rho_f * ex, rho_f * ey, h_f]) @ self.frame.T
+            nrm[:] = np.column_stack([ex / s, ey / s, np.full_like(ex, -k / s)]) @ self.frame.T
         if self.inner:
             off, nrm = -off, -nrm
         return off, foot, nrm, (theta,)
 
     def valid(self, foot):
-        h = foot[2] - self.q[2]
+        h = float((np.asarray(foot) - self.q) @ self.w)
         tol = 1e-9 * (1.0 + abs(self.h_lo))
         return self.h_lo - tol <= h <= self.h_hi + tol
 
