@@ -29,7 +29,7 @@ __all__ = ["Design", "InspectFeature", "Characteristic", "DefectSpec", "Dist", "
 
 DESIGN_KEYS = ("alignment", "inspect", "process", "reliability", "uncertainty",
                "decision", "lot")
-KINDS = ("circle", "line", "plane", "rectangle")
+KINDS = ("circle", "line", "plane", "rectangle", "cylinder")
 SIDE_FACES = ("front", "back", "left", "right")
 NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9]{0,7}\Z")
 RESERVED_NAMES = {"TOP", "FORX", "FORY", "FORO", "ORIGIN", "XAXIS", "YAXIS", "ZAXIS", "PROBE",
@@ -39,8 +39,11 @@ TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity",
                          "symmetry"),
               "line": ("straightness", "parallelism", "perpendicularity", "angularity",
                        "profile"),
-              "plane": ("flatness",), "rectangle": ("diagonal", "angle")}
-FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness"}
+              "plane": ("flatness",), "rectangle": ("diagonal", "angle"),
+              "cylinder": ("cylindricity", "diameter", "perpendicularity", "parallelism",
+                           "coaxiality")}
+FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness",
+           "cylinder": "cylindricity"}
 MM_PER_INCH = 25.4
 
 
@@ -86,6 +89,9 @@ class SurfaceProcess:
     roughness: float
     # The centre moved along the part's x and y (round features: a location error).
     shift: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))
+    # The axis tilted about the part's x, then y (radians; round features inspected as
+    # cylinders), about the centre of the mouth (bore) or top (boss).
+    tilt: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 A circle may carry ``position``, ``concentricity`` (to another inspected circle on
 the same axis) and ``symmetry`` (about the median plane of two inspected lines on
-opposite faces); a side-face line ``parallelism``,
+opposite faces); a cylinder (:mod:`._design_cylinders`) ``perpendicularity`` to the
+top plane, ``parallelism`` and ``coaxiality`` to another cylinder; a side-face line ``parallelism``,
 ``perpendicularity`` and ``angularity``, each to another inspected line, and ``profile``
 to one or two of them (see
 ``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
@@ -18,11 +19,12 @@ import numpy as np
 
 from .._config import Table
 from ._design import Characteristic, InspectFeature
+from ._design_cylinders import check_cylinder_callout
 
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
 ORIENTATION = ("parallelism", "perpendicularity", "angularity")
-CALLOUTS = ("position", "concentricity", "symmetry", "profile") + ORIENTATION
+CALLOUTS = ("position", "concentricity", "symmetry", "profile", "coaxiality") + ORIENTATION
 # The basic angle (degrees) between two side faces: opposite faces are parallel.
 _OPPOSITE = {frozenset(("front", "back")), frozenset(("left", "right"))}
 
@@ -75,8 +77,10 @@ def read_callout(t: Table, q: str, *, name: str, geometry: dict,
         if q == "angularity":
             angle = sub.real("angle", nonnegative=True)
         spec = {"datum": ref.upper(), "angle": angle}
-        # Concentricity locates the least-squares centre; orientation takes the zone.
-        criterion = "least_squares" if q == "concentricity" else "minimum_zone"
+        # Concentricity and coaxiality locate least-squares centres; orientation takes
+        # the smallest zone.
+        criterion = "least_squares" if q in ("concentricity", "coaxiality") \
+            else "minimum_zone"
     sub.close()
     geometry.setdefault("callouts", {})[q] = spec
     return Characteristic(feature=name, quantity=q, criterion=criterion, nominal=None,
@@ -153,6 +157,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     features = {f.name: f for f in inspect}
     for f, t in zip(inspect, tables, strict=True):
         for q, spec in f.geometry.get("callouts", {}).items():
+            if f.kind == "cylinder":
+                check_cylinder_callout(t, f, q, spec, features)
+                continue
             if q == "concentricity":
                 _check_coaxial(t, f, spec["datum"], features)
                 continue

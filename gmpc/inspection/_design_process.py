@@ -52,6 +52,10 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
         if f.kind == "rectangle":
             raise dt.fail("inspect", "a rectangle has no form tolerance for a localized "
                           "defect to spoil; put the defect on a circle, line or plane.")
+        if f.kind == "cylinder":
+            raise dt.fail("inspect", "defects are planned on circles, lines and planes; a "
+                          "cylinder's points per section are given (points), so put the "
+                          "defect on a circle, line or plane.")
         if any(d[0] == fname for d in defects):
             raise dt.fail("inspect", f"repeats the feature {fname!r}; give each feature's "
                           "smallest defect once.")
@@ -114,11 +118,12 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                               f"{', '.join(repr(u) for u in used)}.")
             sub = st.table(key)
             round_ = "." not in key
-            shift = (Dist(0.0), Dist(0.0))
+            shift = tilt = (Dist(0.0), Dist(0.0))
             if round_:
                 size = _dist(sub, "radius")
                 squareness = Dist(0.0)
                 shift = (_dist(sub, "x"), _dist(sub, "y"))
+                tilt = _tilt(sub, by_name[used[key]])
             else:
                 size = _dist(sub, "offset")
                 squareness = _dist(sub, "squareness")
@@ -141,10 +146,28 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             rough = sub.real("roughness", default=0.0, nonnegative=True)
             sub.close()
             surfaces[key] = SurfaceProcess(key=key, size=size, squareness=squareness,
-                                           lobes=tuple(lobes), roughness=rough, shift=shift)
+                                           lobes=tuple(lobes), roughness=rough, shift=shift,
+                                           tilt=tilt)
         st.close()
     t.close()
     return beta, specs, surfaces
+
+
+def _tilt(sub: Table, f: InspectFeature) -> tuple[Dist, Dist]:
+    """``tilt_x``, ``tilt_y`` (degrees) of a bore's or boss's axis, in radians."""
+    out = []
+    for name in ("tilt_x", "tilt_y"):
+        d = _dist(sub, name)
+        if (d.value or d.std) and f.kind != "cylinder":
+            raise sub.fail(name, f"tilts the axis of {f.name!r}, which is inspected as a "
+                           "circle (one section, whose truth is an upright circle): inspect "
+                           "it in several sections (kind = \"cylinder\", depths = [...]).")
+        if abs(d.value) + 6.0 * d.std > 20.0:
+            raise sub.fail(name, f"must stay within +-20 degrees (the simulator's limit), "
+                           f"got {d.value:g} with spread {d.std:g}.")
+        out.append(Dist(math.radians(d.value), math.radians(d.sigma),
+                        math.radians(d.half_width)))
+    return out[0], out[1]
 
 
 def _line_length(f: InspectFeature) -> float:

@@ -30,6 +30,7 @@ from ._design import (
     Design,
     InspectFeature,
 )
+from ._design_cylinders import cylinder_geometry, round_wall
 from ._design_gdt import CALLOUTS, check_callouts, read_callout
 from ._design_process import read_lot, read_process
 
@@ -224,10 +225,12 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
     scale = 1.0 if units == "mm" else 1.0 / MM_PER_INCH
     margin_default = 2.0 * probe_r + 1.0 * scale
     geometry: dict[str, Any] = {}
-    if kind == "circle":
+    if kind in ("circle", "cylinder"):
         if ftype not in ("bore", "boss") or face:
-            raise t.fail("surface", f"must name a bore or boss for a circle, got {surface!r}.")
-        geometry = _round_geometry(t, f, ftype, probe_r)
+            raise t.fail("surface", f"must name a bore or boss for a {kind}, got "
+                         f"{surface!r}.")
+        geometry = (_round_geometry(t, f, ftype, probe_r) if kind == "circle"
+                    else cylinder_geometry(t, f, ftype, probe_r))
         depth = geometry["depth"]
     elif kind in ("line", "plane", "rectangle"):
         if ftype != "block":
@@ -256,14 +259,15 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
     else:  # pragma: no cover - choice() already checked
         raise AssertionError(kind)
     margin = t.real("margin", default=margin_default, nonnegative=True)
-    if kind != "circle" and margin < probe_r:
+    if kind not in ("circle", "cylinder") and margin < probe_r:
         raise t.fail("margin", f"must be at least the probe radius ({probe_r:g}) so that "
                      f"the ball touches the face and not its edge, got {margin:g}.")
     layouts = {"circle": ("equal", "jittered", "random"), "line": ("equal",),
-               "plane": ("hammersley", "halton"), "rectangle": ("equal",)}[kind]
+               "plane": ("hammersley", "halton"), "rectangle": ("equal",),
+               "cylinder": ("equal", "jittered", "random")}[kind]
     layout = t.choice("layout", layouts, default=layouts[0])
-    points = t.integer("points", minimum=2 if kind != "circle" else 3) if t.has("points") \
-        else None
+    round_ = kind in ("circle", "cylinder")
+    points = t.integer("points", minimum=3 if round_ else 2) if t.has("points") else None
     if kind == "rectangle" and points is None:
         points = 4
     crit_choices = ("minimum_zone", "least_squares")
@@ -273,24 +277,26 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
     size_choices = ("least_squares", "maximum_inscribed" if ftype == "bore"
                     else "minimum_circumscribed")
     size_criterion = t.choice("size_criterion", size_choices, default="least_squares") \
-        if kind == "circle" else "least_squares"
+        if round_ else "least_squares"
     chars = []
     own = TOLERANCES[kind]
     listed = own[0] if len(own) == 1 else f"{', '.join(own[:-1])} or {own[-1]}"
-    for other, keys in TOLERANCES.items():
-        for k in keys:
-            if k not in own and t.has(k):
-                raise t.fail(k, f"applies to a {other}, not to a {kind} (a {kind} takes "
-                                f"{listed}).")
     if kind == "circle" and t.has("coaxiality"):
         raise t.fail("coaxiality", "a circle is one cross-section, so its axis is not "
-                     "measured: give concentricity, the location of its centre (ISO 1101).")
+                     "measured: give concentricity, the location of its centre (ISO 1101), "
+                     "or inspect the bore in several sections (kind = \"cylinder\", "
+                     "depths = [...]).")
+    for k in dict.fromkeys(k for keys in TOLERANCES.values() for k in keys if k not in own):
+        if t.has(k):
+            takers = [other for other, keys in TOLERANCES.items() if k in keys]
+            raise t.fail(k, f"applies to a {' or '.join(takers)}, not to a {kind} (a "
+                            f"{kind} takes {listed}).")
     given = [k for k in TOLERANCES[kind] if t.has(k)]
     if not given:
         raise t.error(f"a {kind} needs a tolerance: give {listed}.", key=t.key)
     for q in given:
         key = t.where(q)
-        if q in ("roundness", "straightness", "flatness"):
+        if q in ("roundness", "straightness", "flatness", "cylindricity"):
             lo, hi, nom = _limits(t, q, 0.0, one_sided=True)
             chars.append(Characteristic(feature=name, quantity=q, criterion=criterion,
                                         nominal=None, lower=lo, upper=hi, form=True, key=key))
@@ -328,15 +334,7 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
 
 
 def _round_geometry(t: Table, f: dict, ftype: str, probe_r: float) -> dict:
-    center = np.asarray(f["center"], dtype=float)
-    r0 = float(f["radius"])
-    taper = math.radians(float(f.get("taper", 0.0)))
-    if ftype == "bore":
-        top = float(f.get("top", 0.0))
-        length = float(f["depth"])
-    else:
-        length = float(f["height"])
-        top = float(f.get("base", 0.0)) + length
+    center, r0, taper, top, length = round_wall(f, ftype)
     depth = t.real("depth", default=0.5 * length)
     if not probe_r < depth < length - probe_r:
         raise t.fail("depth", f"must lie between the probe radius ({probe_r:g}) and the "
@@ -364,13 +362,14 @@ def _check_inspected_surfaces(inspect: list[InspectFeature], features: dict,
     for f in inspect:
         feat = features[f.part_feature]
         idx = next(i for i, ff in enumerate(features.values()) if ff is feat)
-        if f.kind == "circle":
-            for k in ("lobes", "defects", "roughness"):
+        if f.kind in ("circle", "cylinder"):
+            for k in ("lobes", "defects", "roughness", "tilt"):
                 if k in feat:
+                    as_ = " as tilt_x and tilt_y" if k == "tilt" else ""
                     raise ConfigError(
                         f"an inspected surface takes its form errors from [process] (so that "
                         f"each part's true form is known); move {k!r} to "
-                        f"[process.surfaces.{f.part_feature}].", path=where,
+                        f"[process.surfaces.{f.part_feature}]{as_}.", path=where,
                         key=f"features[{idx}].{k}")
             continue
         if "roughness" in feat:

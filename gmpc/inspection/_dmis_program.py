@@ -53,6 +53,8 @@ def dmis_sources(f: InspectFeature) -> dict[str, str]:
     n = _name(f.name)
     if f.kind == "rectangle":
         return {face: f"FA({n}_{code})" for face, code in EDGE_CODES.items()}
+    if f.kind == "cylinder":
+        return {str(i): f"FA({n}_S{i})" for i in range(1, len(f.geometry["depths"]) + 1)}
     return {"": f"FA({n})"}
 
 
@@ -87,7 +89,7 @@ def dmis_program_text(design: Design, plans, *, source: str | None = None) -> st
             lo, hi = c.acceptance_low, c.acceptance_high
             zone = f"up to {_num(hi)}" if lo == -math.inf else \
                 f"from {_num(lo)} to {_num(hi)}"
-            by = "" if c.name.split(".")[-1] in _SUFFIX else \
+            by = "" if c.name.split(".")[-1] in _SUFFIX and p.kind != "cylinder" else \
                 ", evaluated by gmpc from the measured points"
             head.append(_comment(f"  {c.name}: accept {zone} (ISO 14253-1: the "
                                  f"specification less U = {_num(c.expanded_uncertainty)})"
@@ -100,6 +102,8 @@ def dmis_program_text(design: Design, plans, *, source: str | None = None) -> st
         lines.append(f"TEXT/OUTFIL,'{_name(p.name)}: {f.kind.upper()}, {p.n_points} POINTS'")
         if f.kind == "rectangle":
             lines += _rectangle(design, f, p, zc)
+        elif f.kind == "cylinder":
+            lines += _cylinder(design, f, p, zc)
         else:
             lines += _single(design, f, p, zc)
     lines += ["", f"GOTO/{_vec(0.0, 0.0, zc)}", "ENDFIL", ""]
@@ -166,28 +170,8 @@ def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
     tols = _tolerances(f)
     out = list(tols.values())
     if f.kind == "circle":
-        c = f.geometry["center"]
-        side = "INNER" if f.geometry["inner"] else "OUTER"
-        out.append(f"F({n})=FEAT/CIRCLE,{side},CART,{_vec(c[0], c[1], pts[0][2])},0,0,1,"
-                   f"{_num(2 * f.geometry['radius'])}")
-        out.append(f"GEOALG/CIRCLE,{_ALG[f.size_criterion]}")
-        if f.geometry["inner"]:
-            out.append(f"GOTO/{_vec(c[0], c[1], zc)}")
-            out.append(f"MEAS/CIRCLE,F({n}),{len(pts)}")
-            out.append(f"  GOTO/{_vec(c[0], c[1], pts[0][2])}")
-            out += [_ptmeas(pt, a) for pt, a in zip(pts, app, strict=True)]
-            out.append(f"  GOTO/{_vec(c[0], c[1], zc)}")
-        else:
-            first = pts[0] - app[0] * (design.clearance + design.probe_radius)
-            out.append(f"GOTO/{_vec(first[0], first[1], zc)}")
-            out.append(f"MEAS/CIRCLE,F({n}),{len(pts)}")
-            for pt, a in zip(pts, app, strict=True):
-                s = _stand_off(design, pt, a)
-                out.append(f"  GOTO/{_vec(s[0], s[1], pt[2])}")
-                out.append(_ptmeas(pt, a))
-            s = _stand_off(design, pts[-1], app[-1])
-            out.append(f"  GOTO/{_vec(s[0], s[1], zc)}")
-        out.append("ENDMES")
+        out += _circle(design, f, pts, app, zc, n, 2 * f.geometry["radius"],
+                       f.size_criterion)
         form = f"FA({n})"
         if "roundness" in tols and f.criterion != f.size_criterion:
             # One set of points, two criteria: the form is the points fitted anew.
@@ -219,6 +203,44 @@ def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
     out.append("ENDMES")
     q = "straightness" if f.kind == "line" else "flatness"
     out.append(f"OUTPUT/FA({n}),TA({n}_{_SUFFIX[q]})")
+    return out
+
+
+def _circle(design: Design, f: InspectFeature, pts: np.ndarray, app: np.ndarray,
+            zc: float, n: str, diameter: float, criterion: str) -> list[str]:
+    """One circle's section ``F(n)``: declared, then measured from the clearance height."""
+    c = f.geometry["center"]
+    side = "INNER" if f.geometry["inner"] else "OUTER"
+    out = [f"F({n})=FEAT/CIRCLE,{side},CART,{_vec(c[0], c[1], pts[0][2])},0,0,1,"
+           f"{_num(diameter)}", f"GEOALG/CIRCLE,{_ALG[criterion]}"]
+    if f.geometry["inner"]:
+        out.append(f"GOTO/{_vec(c[0], c[1], zc)}")
+        out.append(f"MEAS/CIRCLE,F({n}),{len(pts)}")
+        out.append(f"  GOTO/{_vec(c[0], c[1], pts[0][2])}")
+        out += [_ptmeas(pt, a) for pt, a in zip(pts, app, strict=True)]
+        out.append(f"  GOTO/{_vec(c[0], c[1], zc)}")
+    else:
+        first = pts[0] - app[0] * (design.clearance + design.probe_radius)
+        out.append(f"GOTO/{_vec(first[0], first[1], zc)}")
+        out.append(f"MEAS/CIRCLE,F({n}),{len(pts)}")
+        for pt, a in zip(pts, app, strict=True):
+            s = _stand_off(design, pt, a)
+            out.append(f"  GOTO/{_vec(s[0], s[1], pt[2])}")
+            out.append(_ptmeas(pt, a))
+        s = _stand_off(design, pts[-1], app[-1])
+        out.append(f"  GOTO/{_vec(s[0], s[1], zc)}")
+    out.append("ENDMES")
+    return out
+
+
+def _cylinder(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
+    """Each section a circle ``F(NAME_S1)``, ...; gmpc evaluates the cylinder from them."""
+    n = _name(f.name)
+    out = []
+    for label, section in zip(dmis_sources(f), f.geometry["sections"], strict=True):
+        mask = np.asarray(p.edges) == label
+        out += _circle(design, f, np.asarray(p.points)[mask], np.asarray(p.approaches)[mask],
+                       zc, f"{n}_S{label}", 2 * section["radius"], "least_squares")
     return out
 
 

@@ -22,6 +22,9 @@ square to A, then tertiary C). Two kinds of callout refer to it:
   zone fixed on it (one datum is the opposite face, so the frame fixes the line's
   location; the translation it leaves free runs along the line).
 
+A cylinder's callouts (an axis's perpendicularity, parallelism and coaxiality) are
+evaluated in :mod:`._design_cylinders`.
+
 The same function gives the measured value (from the probed points) and the true one
 (from the part's dense true profile), so the plan's uncertainty study and the lot's
 decisions treat the callouts like any other characteristic.
@@ -32,6 +35,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+
+from ._design_cylinders import cylinder_callouts
 
 __all__ = ["callout_values"]
 
@@ -96,6 +101,9 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
 
     out: dict[str, float] = {}
     for f in design.inspect:
+        if f.kind == "cylinder":
+            out.update(cylinder_callouts(design, f, points))
+            continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "position":
                 out[f"{f.name}.{q}"] = _position(design, f, spec, points, edge_frames)

@@ -63,8 +63,8 @@ class MeasurementSession:
         for f in self.design.inspect:
             # Where the program keeps each feature's measured points.
             names = dmis_sources(f) if dmis else buffer_names(f)
-            if f.kind == "rectangle":
-                pts = {face: np.asarray(res.elements[b]["points"]) for face, b in
+            if f.kind in ("rectangle", "cylinder"):  # per edge, per section
+                pts = {part: np.asarray(res.elements[b]["points"]) for part, b in
                        names.items()}
             else:
                 pts = np.asarray(res.elements[names[""]]["points"])

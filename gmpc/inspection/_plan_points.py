@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import ConfigError, InvalidInputError
 from ._design import Design, InspectFeature
+from ._design_cylinders import cylinder_plan_points
 from ._process import edge_frames, face_polygon
 from ._program import order_path
 
@@ -133,6 +134,13 @@ def plan_feature_points(design: Design, f: InspectFeature, threshold: float | No
                                    g["center"][1] + g["radius"] * e[:, 1],
                                    np.full(n, g["z"])])
             out.update(points=pts, approaches=e if g["inner"] else -e, edges=())
+        elif f.kind == "cylinder":
+            n_section = _need_points(design, f)
+            depths = ", ".join(f"{d:g}" for d in g["depths"])
+            p, rule = None, (f"{n_section} points in each of {len(g['depths'])} sections "
+                             f"(at depths {depths}; given in the design)")
+            out.update(cylinder_plan_points(design, f, n_section))
+            n = len(out["points"])
         elif f.kind == "line":
             extent = edge_frames(g["length"], g["width"])[f.face][4]
             if spec is None:

@@ -77,7 +77,8 @@ class FeaturePlan(Result):
         (n, 3) nominal points and directions of travel in the part frame, in the order
         the program measures them.
     edges : tuple of str
-        For rectangles, the side face of each point.
+        For rectangles, the side face of each point; for cylinders, its section
+        (``"1"``, ``"2"``, ... from the mouth down).
     detection_probability : float or None
         P, the chance that the smallest defect, dropped at random on the feature, is
         hit and rejects the part; None for features without a defect.

@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import DegenerateGeometryError
 from ..geometry import evaluate_rectangle, fit_circle, fit_line, fit_plane
 from ._design import Design, InspectFeature
+from ._design_cylinders import evaluate_cylinder, true_sections
 from ._gdt import callout_values
 
 __all__ = ["PartDraw", "draw_part", "evaluate_feature", "edge_frames", "operator_entries"]
@@ -60,6 +61,7 @@ class SurfaceDraw:
     defect: tuple | None = None  # circle: (centre rad, half rad); face: (u, v, radius)
     depth: float = 0.0
     shift: tuple[float, float] = (0.0, 0.0)  # a round feature's centre moved (x, y)
+    tilt: tuple[float, float] = (0.0, 0.0)  # its axis turned about x, then y (radians)
 
 
 @dataclass
@@ -122,6 +124,8 @@ def draw_part(design: Design, rng: np.random.Generator, *, defect: bool | None =
                 sd.size = proc.size.value if mean else proc.size.draw(rng)
                 sd.squareness = proc.squareness.value if mean else proc.squareness.draw(rng)
                 sd.shift = tuple(d.value if mean else d.draw(rng) for d in proc.shift)
+                if any(d.value or d.std for d in proc.tilt):  # keeps older streams as they were
+                    sd.tilt = tuple(d.value if mean else d.draw(rng) for d in proc.tilt)
                 for lb in proc.lobes:
                     amp = lb.amplitude.value if mean else lb.amplitude.draw(rng)
                     ph = float(rng.uniform(0.0, 2 * math.pi)) if lb.phase is None else lb.phase
@@ -213,6 +217,8 @@ def _write_part(design: Design, surfaces: dict) -> dict:
                 centre[0] += sd.shift[0]
                 centre[1] += sd.shift[1]
                 feat["center"] = centre
+            if any(sd.tilt):
+                feat["tilt"] = [math.degrees(a) for a in sd.tilt]
             if sd.defect is not None:
                 entry["defects"] = [{"angle": math.degrees(2 * sd.defect[1]),
                                      "depth": sd.depth, "profile": "flat",
@@ -271,6 +277,8 @@ def _true_edge(f: InspectFeature, face: str, sd: SurfaceDraw) -> np.ndarray:
 def true_points(design: Design, f: InspectFeature, surfaces: dict):
     """The true surface of feature `f`, densely sampled (what `evaluate_feature` takes)."""
     g = f.geometry
+    if f.kind == "cylinder":
+        return true_sections(f, surfaces[f.surface])
     if f.kind == "circle":
         sd = surfaces[f.surface]
         th = np.linspace(0.0, 2 * math.pi, _DENSE, endpoint=False)
@@ -316,10 +324,13 @@ def evaluate_feature(f: InspectFeature, points) -> dict[str, float]:
     """The values of a feature's characteristics from its points.
 
     Circles and lines take (n, 2) points in the part's x-y plane, planes (n, 3) points,
+    cylinders a mapping of section numbers (``"1"``, ``"2"``, ...) to (n, 3) points,
     rectangles a mapping of ``front``, ``left``, ``back`` and ``right`` to (n, 2) edge
     points. Form is evaluated by the feature's criterion, size by its size criterion;
     angles are degrees.
     """
+    if f.kind == "cylinder":
+        return evaluate_cylinder(f, points)
     wanted = {c.quantity for c in f.characteristics}
     out: dict[str, float] = {}
     if f.kind == "circle":

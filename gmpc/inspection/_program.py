@@ -60,6 +60,8 @@ def buffer_names(f: InspectFeature) -> dict[str, str]:
     """Where the program keeps a feature's hits: ``{"": NAME_P}`` or one per edge."""
     if f.kind == "rectangle":
         return {face: f"{f.name}_P{code}" for face, code in EDGE_CODES.items()}
+    if f.kind == "cylinder":
+        return {str(i): f"{f.name}_P{i}" for i in range(1, len(f.geometry["depths"]) + 1)}
     return {"": f"{f.name}_P"}
 
 
@@ -117,6 +119,8 @@ def program_text(design: Design, plans, *, source: str | None = None) -> str:
         lines.append("}")
         if f.kind == "rectangle":
             lines += _rectangle(design, f, p, zc)
+        elif f.kind == "cylinder":
+            lines += _cylinder(design, f, p, zc)
         else:
             lines += _single(design, f, p, zc)
     lines += ["", f"MOVE/TO; {_vec(0.0, 0.0, zc)}", "ENDOF/PROGRAM;", ""]
@@ -132,30 +136,52 @@ def _stand_off(design: Design, pt: np.ndarray, a: np.ndarray) -> np.ndarray:
     return pt - a * (design.clearance + design.probe_radius)
 
 
+def _circle(design: Design, f: InspectFeature, pts: np.ndarray, app: np.ndarray,
+            zc: float, name: str) -> list[str]:
+    """One circle's section: from the clearance height, probed, back up."""
+    c = f.geometry["center"]
+    out = [f"MOVE/TO; {_vec(c[0], c[1], zc)}", "PRINT_OPTION/AXES; XYD"]
+    if not f.geometry["inner"]:
+        first = pts[0] - app[0] * (design.clearance + design.probe_radius)
+        out = [f"MOVE/TO; {_vec(first[0], first[1], zc)}", "PRINT_OPTION/AXES; XYD"]
+    out.append(f"{name} = GEOMETRIC/CIRCLE; TOP")
+    if f.geometry["inner"]:
+        out.append(f"  MOVE/TO; {_vec(c[0], c[1], pts[0][2])}")
+        out += _hits(pts, app)
+        out.append(f"  MOVE/TO; {_vec(c[0], c[1], zc)}")
+    else:
+        for pt, a in zip(pts, app, strict=True):
+            s = _stand_off(design, pt, a)
+            out.append(f"  MOVE/TO; {_vec(s[0], s[1], pt[2])}")
+            out.append(f"  MEASURE/; {_vec(*pt, *a)}")
+        s = _stand_off(design, pts[-1], app[-1])
+        out.append(f"  MOVE/TO; {_vec(s[0], s[1], zc)}")
+    out.append("  DONE/;")
+    return out
+
+
+def _cylinder(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
+    """Each section a circle (``NAME_S1``, ...), its hits kept in ``NAME_P1``, ...
+
+    The cylinder's form, size and axis are gmpc's evaluation of all the sections'
+    points; the report shows each section's centre and diameter.
+    """
+    n = _name(f.name)
+    out = []
+    for label, buffer in buffer_names(f).items():
+        mask = np.asarray(p.edges) == label
+        out += _circle(design, f, np.asarray(p.points)[mask],
+                       np.asarray(p.approaches)[mask], zc, f"{n}_S{label}")
+        out.append(f"{buffer} = BUFFER/DUMP;")
+    return out
+
+
 def _single(design: Design, f: InspectFeature, p, zc: float) -> list[str]:
     pts, app = np.asarray(p.points), np.asarray(p.approaches)
     n = _name(f.name)
     out = []
     if f.kind == "circle":
-        c = f.geometry["center"]
-        out += [f"MOVE/TO; {_vec(c[0], c[1], zc)}",
-                "PRINT_OPTION/AXES; XYD"]
-        if not f.geometry["inner"]:
-            first = pts[0] - app[0] * (design.clearance + design.probe_radius)
-            out = [f"MOVE/TO; {_vec(first[0], first[1], zc)}", "PRINT_OPTION/AXES; XYD"]
-        out.append(f"{n} = GEOMETRIC/CIRCLE; TOP")
-        if f.geometry["inner"]:
-            out.append(f"  MOVE/TO; {_vec(c[0], c[1], pts[0][2])}")
-            out += _hits(pts, app)
-            out.append(f"  MOVE/TO; {_vec(c[0], c[1], zc)}")
-        else:
-            for pt, a in zip(pts, app, strict=True):
-                s = _stand_off(design, pt, a)
-                out.append(f"  MOVE/TO; {_vec(s[0], s[1], pt[2])}")
-                out.append(f"  MEASURE/; {_vec(*pt, *a)}")
-            s = _stand_off(design, pts[-1], app[-1])
-            out.append(f"  MOVE/TO; {_vec(s[0], s[1], zc)}")
-        out.append("  DONE/;")
+        out += _circle(design, f, pts, app, zc, n)
     else:
         start = _stand_off(design, pts[0], app[0]) if f.kind == "line" else pts[0]
         out += [f"MOVE/TO; {_vec(start[0], start[1], zc)}"]

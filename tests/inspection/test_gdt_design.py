@@ -260,7 +260,8 @@ def _both(*edits):
      "centred at (3, 3.25): concentricity needs two circles on one axis."),
     (_set(1, "coaxiality", {"tolerance": 0.006, "datum": "BORE"}),
      "inspect[1].coaxiality: a circle is one cross-section, so its axis is not measured: "
-     "give concentricity, the location of its centre (ISO 1101)."),
+     "give concentricity, the location of its centre (ISO 1101), or inspect the bore in "
+     "several sections (kind = \"cylinder\", depths = [...])."),
     (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
      "inspect[0].perpendicularity: applies to a line, not to a circle (a circle takes "
      "roundness, diameter, position, concentricity or symmetry)."),
