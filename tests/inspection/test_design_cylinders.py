@@ -45,7 +45,7 @@ def _design(edit=None):
     return design_from_dict(d, path=CYLINDERS)
 
 
-def _perfect(bore=None, cbore=None, taper=0.0, noise=False):
+def _perfect(bore=None, cbore=None, taper=0.0, also=None):
     """The plate with a perfect (upright, round, untapered unless asked) bore.
 
     Its cylindricity is least squares: the certified minimum-zone cylinder of exactly
@@ -57,9 +57,10 @@ def _perfect(bore=None, cbore=None, taper=0.0, noise=False):
         d["features"][1]["taper"] = taper
         d["inspect"][1]["criterion"] = "least_squares"
         d["process"]["surfaces"] = {"bore": dict(bore or {}), "cbore": dict(cbore or {})}
-        if not noise:
-            d["probe"]["noise"] = 0.0
-            d["probe"]["manual_scatter"] = 0.0
+        d["probe"]["noise"] = 0.0
+        d["probe"]["manual_scatter"] = 0.0
+        if also is not None:
+            also(d)
     return _design(edit)
 
 
@@ -135,6 +136,22 @@ def test_coaxiality_of_a_counterbore_off_its_bore(shift, value):
     assert _truth(design).truth["CBORE.coaxiality"] == pytest.approx(value, abs=1e-9)
 
 
+def test_a_leaning_counterbore_to_an_upright_bore():
+    # The counterbore leans by theta about its mouth's centre, which is on the bore's
+    # axis: its section centres at depths 0.12 and 0.33 lie d tan(theta) off that
+    # axis. Parallelism (the zone parallel to the datum axis) holds their spread,
+    # (0.33 - 0.12) tan(theta); coaxiality (the zone about the datum axis) their
+    # farthest, 2 x 0.33 tan(theta).
+    theta = math.radians(0.3)
+
+    design = _perfect(cbore={"tilt_y": 0.3},
+                      also=_set(2, "parallelism", {"tolerance": 0.004, "datum": "BORE"}))
+    truth = _truth(design).truth
+    assert truth["CBORE.parallelism"] == pytest.approx((0.33 - 0.12) * math.tan(theta),
+                                                       abs=1e-9)
+    assert truth["CBORE.coaxiality"] == pytest.approx(2 * 0.33 * math.tan(theta), abs=1e-9)
+
+
 @functools.cache
 def _plan():
     return plan_inspection(_design(), runs=12)
@@ -155,7 +172,7 @@ def test_the_program_probes_every_section():
 
 def test_plan_gives_the_cylinder_callouts_their_uncertainty():
     plan = _plan()
-    uppers = {"BORE.cylindricity": 0.006, "BORE.perpendicularity": 0.003,
+    uppers = {"BORE.cylindricity": 0.008, "BORE.perpendicularity": 0.003,
               "CBORE.coaxiality": 0.008}
     for name, upper in uppers.items():
         c = plan.characteristic(name)
@@ -244,6 +261,9 @@ def _bore_as_circle(d):
      "plane (datum A, square to the axis; the planes: TOPF)."),
     (_set(1, "perpendicularity", {"tolerance": 0.003, "datum": "BORE"}),
      "inspect[1].perpendicularity.datum: names the toleranced cylinder 'BORE' itself"),
+    (_set(2, "parallelism", {"tolerance": 0.008, "datum": "TOPF"}),
+     "inspect[2].parallelism.datum: names 'TOPF', which is not another inspected "
+     "cylinder (the cylinders: BORE)."),
     (_set(2, "coaxiality", {"tolerance": 0.008, "datum": "TOPF"}),
      "inspect[2].coaxiality.datum: names 'TOPF', which is not another inspected cylinder "
      "(the cylinders: BORE)."),

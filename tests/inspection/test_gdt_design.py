@@ -263,7 +263,7 @@ def _both(*edits):
      "give concentricity, the location of its centre (ISO 1101), or inspect the bore in "
      "several sections (kind = \"cylinder\", depths = [...])."),
     (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
-     "inspect[0].perpendicularity: applies to a line, not to a circle (a circle takes "
+     "inspect[0].perpendicularity: applies to a line or cylinder, not to a circle (a circle takes "
      "roundness, diameter, position, concentricity or symmetry)."),
     (_set(2, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
      "inspect[2].position: applies to a circle, not to a line (a line takes "
