@@ -97,7 +97,8 @@ def test_perpendicularity_of_a_leaning_bore(tilt, expected):
 def test_the_simulated_cmm_measures_the_leaning_bore():
     # Noise-free probing: the measured value differs from the true one only by the
     # probe's cosine error (the hits are compensated along the horizontal approach,
-    # while the wall's normal leans by theta: r (1/cos(theta) - 1) ~ 1e-7 in here).
+    # while the wall's normal leans by theta: about r theta^2 / 2 = 3.8e-7 in at 0.2
+    # degree; the diameter read 5.1e-7 small, the cylindricity 3.0e-7 large).
     design = _perfect(bore={"tilt_x": 0.2})
     part = _truth(design)
     plan = plan_inspection(design, runs=2)
