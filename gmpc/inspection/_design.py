@@ -39,7 +39,9 @@ TOLERANCES = {"circle": ("roundness", "diameter", "position", "concentricity",
                          "symmetry"),
               "line": ("straightness", "parallelism", "perpendicularity", "angularity",
                        "profile"),
-              "plane": ("flatness",), "rectangle": ("diagonal", "angle"),
+              "plane": ("flatness", "parallelism", "perpendicularity", "angularity",
+                        "profile"),
+              "rectangle": ("diagonal", "angle"),
               "cylinder": ("cylindricity", "diameter", "perpendicularity", "parallelism",
                            "coaxiality")}
 FORM_OF = {"circle": "roundness", "line": "straightness", "plane": "flatness",
@@ -89,6 +91,8 @@ class SurfaceProcess:
     roughness: float
     # The centre moved along the part's x and y (round features: a location error).
     shift: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))
+    # A side face turned about its top edge (radians; planes on side faces).
+    taper: Dist = Dist(0.0)
     # The axis tilted about the part's x, then y (radians; round features inspected as
     # cylinders), about the centre of the mouth (bore) or top (boss).
     tilt: tuple[Dist, Dist] = (Dist(0.0), Dist(0.0))

@@ -3,10 +3,11 @@
 A circle may carry ``position``, ``concentricity`` (to another inspected circle on
 the same axis) and ``symmetry`` (about the median plane of two inspected lines on
 opposite faces); a cylinder (:mod:`._design_cylinders`) ``perpendicularity`` to the
-top plane, ``parallelism`` and ``coaxiality`` to another cylinder; a side-face line ``parallelism``,
-``perpendicularity`` and ``angularity``, each to another inspected line, and ``profile``
-to one or two of them (see
-``docs/design-file.md``). Each is read into a :class:`Characteristic` (an upper limit,
+top plane, ``parallelism`` and ``coaxiality`` to another cylinder; a side-face line
+``parallelism``, ``perpendicularity`` and ``angularity``, each to another inspected
+line, and ``profile`` to one or two of them (see
+``docs/design-file.md``); a side-face plane's callouts are checked in
+:mod:`._design_planes`. Each is read into a :class:`Characteristic` (an upper limit,
 the tolerance) and a spec kept in the feature's ``geometry["callouts"]``, which
 :mod:`._gdt` evaluates; the datum names are checked once every entry is read.
 """
@@ -20,6 +21,7 @@ import numpy as np
 from .._config import Table
 from ._design import Characteristic, InspectFeature
 from ._design_cylinders import check_cylinder_callout
+from ._design_planes import check_plane_callouts
 
 __all__ = ["CALLOUTS", "ORIENTATION", "read_callout", "check_callouts"]
 
@@ -156,6 +158,9 @@ def check_callouts(inspect: list[InspectFeature], tables: list[Table]) -> None:
     """The datums of every callout: inspected lines, on faces the callout can refer to."""
     features = {f.name: f for f in inspect}
     for f, t in zip(inspect, tables, strict=True):
+        if f.kind == "plane":
+            check_plane_callouts(f, t, features)
+            continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if f.kind == "cylinder":
                 check_cylinder_callout(t, f, q, spec, features)

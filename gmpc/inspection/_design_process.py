@@ -77,6 +77,9 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                 raise dt.fail("width", f"must be less than the line's length ({length:g}), "
                               f"got {size:g}.")
         else:
+            if f.face != "top":
+                raise dt.fail("inspect", f"names {fname!r}, a plane on a side face: its "
+                              "defects are not modelled yet (give its points instead).")
             if dt.has("area") == dt.has("width"):
                 raise dt.error("a plane's defect needs exactly one of 'width' (the diameter "
                                "of the disc) or 'area'.", key=dt.key)
@@ -119,6 +122,7 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             sub = st.table(key)
             round_ = "." not in key
             shift = tilt = (Dist(0.0), Dist(0.0))
+            taper = Dist(0.0)
             if round_:
                 size = _dist(sub, "radius")
                 squareness = Dist(0.0)
@@ -129,9 +133,12 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
                 squareness = _dist(sub, "squareness")
                 if key.endswith(".top") and (squareness.value or squareness.std):
                     raise sub.fail("squareness", "is for side faces, not the top.")
-                squareness = Dist(math.radians(squareness.value),
-                                  math.radians(squareness.sigma),
-                                  math.radians(squareness.half_width))
+                squareness = _radians(squareness)
+                taper = _radians(_dist(sub, "taper"))
+                if (taper.value or taper.std) and (key.endswith(".top") or not any(
+                        f.surface == key and f.kind == "plane" for f in inspect)):
+                    raise sub.fail("taper", "turns a side face about its top edge; it is "
+                                   "for faces inspected as planes (a line is one depth).")
             lobes = []
             for lt in sub.tables("lobes"):
                 order = lt.integer("order", minimum=1)
@@ -147,10 +154,14 @@ def read_process(t: Table, inspect: list[InspectFeature], used: dict[str, str]):
             sub.close()
             surfaces[key] = SurfaceProcess(key=key, size=size, squareness=squareness,
                                            lobes=tuple(lobes), roughness=rough, shift=shift,
-                                           tilt=tilt)
+                                           tilt=tilt, taper=taper)
         st.close()
     t.close()
     return beta, specs, surfaces
+
+
+def _radians(d: Dist) -> Dist:
+    return Dist(math.radians(d.value), math.radians(d.sigma), math.radians(d.half_width))
 
 
 def _tilt(sub: Table, f: InspectFeature) -> tuple[Dist, Dist]:
@@ -165,8 +176,7 @@ def _tilt(sub: Table, f: InspectFeature) -> tuple[Dist, Dist]:
         if abs(d.value) + 6.0 * d.std > 20.0:
             raise sub.fail(name, f"must stay within +-20 degrees (the simulator's limit), "
                            f"got {d.value:g} with spread {d.std:g}.")
-        out.append(Dist(math.radians(d.value), math.radians(d.sigma),
-                        math.radians(d.half_width)))
+        out.append(_radians(d))
     return out[0], out[1]
 
 

@@ -32,6 +32,7 @@ from ._design import (
 )
 from ._design_cylinders import cylinder_geometry, round_wall
 from ._design_gdt import CALLOUTS, check_callouts, read_callout
+from ._design_planes import read_plane_profile, read_side_plane
 from ._design_process import read_lot, read_process
 
 __all__ = ["read_design", "design_from_dict"]
@@ -241,9 +242,10 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
         if kind == "line" and face not in SIDE_FACES:
             raise t.fail("surface", f"must name a side face of the block for a line "
                          f"(block.front, .back, .left or .right), got {surface!r}.")
-        if kind == "plane" and face != "top":
-            raise t.fail("surface", f"must name the block's top face for a plane "
-                         f"({feat_name}.top), got {surface!r}.")
+        if kind == "plane" and face != "top" and face not in SIDE_FACES:
+            raise t.fail("surface", f"must name a face of the block for a plane "
+                         f"({feat_name}.top, .front, .back, .left or .right), got "
+                         f"{surface!r}.")
         if kind == "rectangle" and face:
             raise t.fail("surface", f"must name the block itself for a rectangle "
                          f"({feat_name!r}), got {surface!r}.")
@@ -254,8 +256,10 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
                 raise t.fail("depth", f"must lie between the probe radius ({probe_r:g}) and "
                              f"the block's height less it ({H - probe_r:g}), got {depth:g}.")
         geometry = {"length": L, "width": W, "height": H, "depth": depth}
-        if kind == "plane":
+        if kind == "plane" and face == "top":
             geometry["holes"] = _holes(features, L, W)
+        elif kind == "plane":
+            read_side_plane(t, geometry, margin_default=margin_default, probe_r=probe_r)
     else:  # pragma: no cover - choice() already checked
         raise AssertionError(kind)
     margin = t.real("margin", default=margin_default, nonnegative=True)
@@ -289,7 +293,9 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
     for k in dict.fromkeys(k for keys in TOLERANCES.values() for k in keys if k not in own):
         if t.has(k):
             takers = [other for other, keys in TOLERANCES.items() if k in keys]
-            raise t.fail(k, f"applies to a {' or '.join(takers)}, not to a {kind} (a "
+            takers = ", ".join(takers[:-1]) + " or " + takers[-1] if len(takers) > 1 \
+                else takers[0]
+            raise t.fail(k, f"applies to a {takers}, not to a {kind} (a "
                             f"{kind} takes {listed}).")
     given = [k for k in TOLERANCES[kind] if t.has(k)]
     if not given:
@@ -303,8 +309,8 @@ def _read_inspect(t: Table, features: dict, datum: str, probe_r: float,
         elif q in CALLOUTS:
             diameter = next(((c.lower, c.upper) for c in chars if c.quantity == "diameter"),
                             None)
-            chars.append(read_callout(t, q, name=name, geometry=geometry,
-                                      diameter=diameter))
+            read = read_plane_profile if (kind, q) == ("plane", "profile") else read_callout
+            chars.append(read(t, q, name=name, geometry=geometry, diameter=diameter))
         elif q == "diameter":
             nominal = 2.0 * geometry["radius"]
             lo, hi, nom = _limits(t, q, nominal, one_sided=False)

@@ -37,6 +37,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ._design_cylinders import cylinder_callouts
+from ._design_planes import plane_callout_values
 
 __all__ = ["callout_values"]
 
@@ -103,6 +104,10 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
     for f in design.inspect:
         if f.kind == "cylinder":
             out.update(cylinder_callouts(design, f, points))
+            continue
+        if f.kind == "plane":
+            out.update(plane_callout_values(design, f, points, edge_frames=edge_frames,
+                                            frame=_frame))
             continue
         for q, spec in f.geometry.get("callouts", {}).items():
             if q == "position":

@@ -285,7 +285,7 @@ def _bore_as_circle(d):
     (_set(1, "roundness", 0.01), "inspect[1].roundness: applies to a circle, not to a "
                                  "cylinder"),
     (_set(1, "angularity", {"tolerance": 0.01, "datum": "TOPF", "angle": 90}),
-     "inspect[1].angularity: applies to a line, not to a cylinder"),
+     "inspect[1].angularity: applies to a line or plane, not to a cylinder"),
     (_both(_bore_as_circle, _set(2, "coaxiality", None)),
      "process.surfaces.bore.tilt_x: tilts the axis of 'BORE', which is inspected as a "
      "circle"),

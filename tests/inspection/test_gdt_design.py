@@ -263,7 +263,8 @@ def _both(*edits):
      "give concentricity, the location of its centre (ISO 1101), or inspect the bore in "
      "several sections (kind = \"cylinder\", depths = [...])."),
     (_set(0, "perpendicularity", {"tolerance": 0.004, "datum": "FRONT"}),
-     "inspect[0].perpendicularity: applies to a line or cylinder, not to a circle (a circle takes "
+     "inspect[0].perpendicularity: applies to a line, plane or cylinder, not to a circle "
+     "(a circle takes "
      "roundness, diameter, position, concentricity or symmetry)."),
     (_set(2, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"]}),
      "inspect[2].position: applies to a circle, not to a line (a line takes "
@@ -306,7 +307,8 @@ def _both(*edits):
      "inspect[4].profile.datums: must name one or two inspected side-face lines (the "
      "secondary and tertiary datums), got ['FRONT', 'LEFT', 'BORE']."),
     (_set(1, "profile", {"tolerance": 0.012, "datums": ["FRONT"]}),
-     "inspect[1].profile: applies to a line, not to a circle (a circle takes "),
+     "inspect[1].profile: applies to a line or plane, not to a circle (a circle "
+     "takes "),
     (_set(0, "position", {"tolerance": 0.008, "datums": ["LEFT", "FRONT"],
                           "modifier": "MAX"}),
      "inspect[0].position.modifier: must be one of 'rfs', 'mmc', 'lmc', got 'MAX'."),
