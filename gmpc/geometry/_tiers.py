@@ -44,6 +44,10 @@ _mode: str | None = None
 _spent = 0.0  # seconds spent in small numpy fits so far
 _switched = False
 _warm: bool | None = None
+# Other kernel families (the minimum-zone kernels): each switches on its own, by the
+# same rule and the same account, once its own cache is known to be warm.
+_families: dict[str, bool] = {}
+_family_warm: dict[str, bool] = {}
 
 
 def _cache_is_warm() -> bool:
@@ -83,9 +87,30 @@ def mode() -> str:
     return _mode
 
 
-def use_compiled() -> bool:
-    """Whether this small fit should run on the compiled kernels."""
+def _family_cache_is_warm(kernels: str) -> bool:
+    """`_cache_is_warm` for another family's kernel module (looked up once)."""
+    if kernels not in _family_warm:
+        from pathlib import Path
+
+        pattern = f"{kernels}.*.nbi"
+        here = Path(__file__).resolve().parent / "__pycache__"
+        custom = os.environ.get("NUMBA_CACHE_DIR")
+        _family_warm[kernels] = any(here.glob(pattern)) or bool(custom) and any(
+            Path(custom).rglob(pattern))
+    return _family_warm[kernels]
+
+
+def use_compiled(kernels: str | None = None, *, cold: float | None = None) -> bool:
+    """Whether this small fit should run on the compiled kernels.
+
+    By default the least-squares family's; another family (its kernel module's name,
+    such as ``"_minzone_kernels"``) switches by the same rule on the same account,
+    but on its own, since its disk cache may be cold while the least-squares one is
+    warm; `cold` is that family's compile cost in seconds (default SWITCH_COST_COLD).
+    """
     global _switched
+    if kernels is not None:
+        return _family_switch(kernels, SWITCH_COST_COLD if cold is None else cold)
     if _switched:
         return True
     m = mode()
@@ -99,6 +124,19 @@ def use_compiled() -> bool:
         if _spent < SWITCH_COST_COLD and not _cache_is_warm():
             return False
     _switched = True
+    return True
+
+
+def _family_switch(kernels: str, cold: float) -> bool:
+    m = mode()
+    if m != "auto":
+        return m == "always"
+    if _families.get(kernels):
+        return True
+    cost = SWITCH_COST_LOADED if "numba" in sys.modules else SWITCH_COST_FRESH
+    if _spent < cost or (_spent < cold and not _family_cache_is_warm(kernels)):
+        return False
+    _families[kernels] = True
     return True
 
 
