@@ -22,6 +22,9 @@ square to A, then tertiary C). Two kinds of callout refer to it:
   zone fixed on it (one datum is the opposite face, so the frame fixes the line's
   location; the translation it leaves free runs along the line).
 
+A cylinder's callouts (an axis's perpendicularity, parallelism and coaxiality) are
+evaluated in :mod:`._design_cylinders`.
+
 The same function gives the measured value (from the probed points) and the true one
 (from the part's dense true profile), so the plan's uncertainty study and the lot's
 decisions treat the callouts like any other characteristic.
@@ -33,6 +36,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ._design_cylinders import cylinder_callouts
 from ._design_planes import plane_callout_values
 
 __all__ = ["callout_values"]
@@ -98,6 +102,9 @@ def callout_values(design, points: dict, *, edge_frames: Callable) -> dict[str, 
 
     out: dict[str, float] = {}
     for f in design.inspect:
+        if f.kind == "cylinder":
+            out.update(cylinder_callouts(design, f, points))
+            continue
         if f.kind == "plane":
             out.update(plane_callout_values(design, f, points, edge_frames=edge_frames,
                                             frame=_frame))
