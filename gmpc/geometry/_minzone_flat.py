@@ -359,8 +359,16 @@ def _zone_compiled(points: np.ndarray):
     """The exchange's zone on the compiled kernel, or None to let numpy decide."""
     from . import _minzone_flat_kernels
 
-    status, centroid, scale, normal, idx, sgn, z, info, iters = (
-        _minzone_flat_kernels.flat_zone_points(points))
+    n, d = points.shape
+    # numpy's frame and start normal (the sign of the least axis sets the exchange's
+    # pivots, so the same start gives the contacts in numpy's order too).
+    centroid, scale, q = centre_and_scale(points)
+    s, vt = fast_axes(q)
+    if s[d - 1] <= 1e-6 * s[0]:
+        return None  # numpy's frame switches to a QR there
+    status, normal, idx, sgn, z, info, iters = _minzone_flat_kernels.flat_zone(
+        np.ascontiguousarray(q), np.ascontiguousarray(vt[d - 1]),
+        rounding_tol(float(np.abs(q).max())))
     if status:
         return None
     width, mid, cond = info.tolist()
