@@ -291,9 +291,18 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
             f1 = objective(trial.radii(w), kind)
             ratio = (f0 - f1) / gain
             if ratio > 0.1:
+                if inside is not None and not inside(trial):
+                    # A step out of the region is only an unbounded direction of the
+                    # data if it improves on every point; otherwise the working set
+                    # lacked the points that stop it: add them and step again.
+                    extra = _stoppers(chart, trial, kind, w, tol)
+                    if extra is None:
+                        raise RegionExit(trial)
+                    w = np.unique(np.concatenate([w, extra]))
+                    delta = 0.25 * float(np.abs(x).max())
+                    last_key = None
+                    continue
                 chart = trial
-                if inside is not None and not inside(chart):
-                    raise RegionExit(chart)
                 if ratio > 0.75 and float(np.abs(x).max()) >= 0.99 * delta:
                     delta *= 2.0
                 elif ratio < 0.25:
@@ -316,7 +325,11 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
         # only an improvement counts, and only an improvement outside the region exits.
         ok = ok and objective(r_all[w], kind) <= objective(chart.radii(w), kind) + 4 * tol
         if ok and inside is not None and not inside(cand):
-            raise RegionExit(cand)
+            extra = _stoppers(chart, cand, kind, w, tol)
+            if extra is None:
+                raise RegionExit(cand)
+            w = np.unique(np.concatenate([w, extra]))
+            ok = False
         if ok:
             chart = cand
         else:
@@ -340,6 +353,22 @@ def solve_local(chart, kind: str, *, tol: float, delta: float, inside=None,
         w = np.unique(np.concatenate([w, bad, o, i]))
         delta = max(delta, 4.0 * float(np.ptp(r_all[w])) if kind == "mz" else delta)
     raise ConvergenceError("the 3-D minimum-zone solver did not converge.")
+
+
+def _stoppers(chart, trial, kind: str, w: np.ndarray, tol: float) -> np.ndarray | None:
+    """The points outside the working set that stop a move from `chart` to `trial`.
+
+    None when the move improves the criterion on every point by more than the
+    rounding (a genuine way out of the region); otherwise the points that bound the
+    criterion at `trial` more tightly than the working set does.
+    """
+    r_trial = trial.radii()
+    if objective(r_trial, kind) < objective(chart.radii(), kind) - 4 * tol:
+        return None
+    part = r_trial[w]
+    bad = _violators(r_trial, kind, float(part.max()), float(part.min()), tol)
+    bad = np.setdiff1d(bad, w)
+    return bad if bad.size else None
 
 
 class RegionExit(Exception):

@@ -90,3 +90,39 @@ def test_no_better_line_in_space(seed):
     best = search_axis(pts, "mcc", ls.point, ls.direction, starts=5,
                        spread=(0.002, 0.01), rng=rng)
     assert best >= radius - 1e-9 * radius, (best, radius)
+
+
+def test_inscribed_cylinder_steps_out_of_the_region_only_on_every_point():
+    # Three lobed sections of a bore leaning 0.05 degrees (240 points each): the local
+    # solver's working set once let a step run out of the feasible region and the fit
+    # called a closed bore "not bounding an inscribed cylinder". A step that leaves the
+    # region must improve on every point; here the missing points join the working set.
+    th = np.radians(0.05)
+    ax = np.array([np.sin(th), 0.0, np.cos(th)])
+    e1 = np.cross(ax, [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(ax, e1)
+    t = np.linspace(0, 2 * np.pi, 240, endpoint=False)
+    phases = [(4.987649007986767, 0.3763075354246095), (4.952926880361335, 0.9870435988446078),
+              (2.250881978979851, 1.9004289993417858)]
+    pts = []
+    for z, (p3, p5) in zip((-0.3, -0.6, -0.9), phases, strict=True):
+        r = 1.5 + 0.0004 * np.cos(3 * t + p3) + 0.0002 * np.cos(5 * t + p5)
+        c = np.array([2.0, 1.5, 0.0]) + z * ax
+        pts.append(c + r[:, None] * (np.cos(t)[:, None] * e1 + np.sin(t)[:, None] * e2))
+    pts = np.vstack(pts)
+    fit = gmpc.fit_cylinder(pts, method="maximum_inscribed")
+    assert fit.certified
+
+    def inradius(point, axis):
+        axis = axis / np.linalg.norm(axis)
+        return np.linalg.norm(np.cross(pts - point, axis), axis=1).min()
+
+    assert inradius(fit.point, fit.axis) >= fit.radius - 1e-12
+    # No nearby axis holds a larger empty cylinder (a check independent of the proof).
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        step = 10 ** rng.uniform(-7, -3)
+        moved = inradius(fit.point + step * rng.normal(size=3),
+                         fit.axis + step * rng.normal(size=3))
+        assert moved <= fit.radius + 1e-12
