@@ -25,7 +25,6 @@ from ._minzone_kernel_common import dual_feasible as _dual_feasible
 from ._minzone_kernel_common import exchange as _exchange
 from ._minzone_kernel_common import extremes as _extremes
 from ._minzone_kernel_common import hull as _hull
-from ._minzone_kernel_common import least_axis as _least_axis
 from ._minzone_kernel_common import solve as _solve
 
 # The helpers' source, pinned (see `_minzone_kernel_common`).
@@ -328,40 +327,3 @@ def flat_zone(q, normal, tol):
     info[1] = 0.5 * (upper + lower)
     info[2] = _condition(jac)
     return 0, normal, idx, sgn, z, info, total
-
-
-@jit
-def flat_zone_points(points):
-    """`flat_zone` of raw (n, d) points, from the least-squares normal.
-
-    The frame is `centre_and_scale`'s and the start the Gram matrix's least axis, as
-    in `fast_axes`. Returns (status, centroid, scale, normal, reference indices, signs, z, info,
-    iterations); near-degenerate sets (least singular value within 1e-6 of the
-    largest, where numpy switches to a QR) go to numpy with status 50.
-    """
-    n, d = points.shape
-    q = np.empty((n, d))
-    shift = np.zeros(d)
-    for i in range(n):
-        for j in range(d):
-            q[i, j] = points[i, j] - points[0, j]
-            shift[j] += q[i, j]
-    shift /= n
-    ss = 0.0
-    for i in range(n):
-        for j in range(d):
-            q[i, j] -= shift[j]
-            ss += q[i, j] * q[i, j]
-    scale = math.sqrt(ss / n)
-    if scale == 0.0:
-        scale = 1.0
-    q /= scale
-    centroid = points[0] + shift
-    w_big, w_small, normal = _least_axis(q.T @ q)
-    idx = np.zeros(d + 1, dtype=np.int64)
-    sgn = np.zeros(d + 1)
-    if not w_small > 1e-12 * w_big:
-        return 50, centroid, scale, normal, idx, sgn, q[:, 0].copy(), np.zeros(3), 0
-    tol = 8 * 16.0 * 2.220446049250313e-16 * max(np.abs(q).max(), 2.0 ** -1000)
-    status, normal, idx, sgn, z, info, iters = flat_zone(q, normal, tol)
-    return status, centroid, scale, normal, idx, sgn, z, info, iters
