@@ -31,6 +31,18 @@ from gmpc.cli import cli
 
 from ._support import DOCS, ROOT
 
+
+@pytest.fixture(autouse=True)
+def _as_a_fresh_command(monkeypatch):
+    """Each example runs as a fresh `gmpc` command would: no small-fit time spent yet,
+    so on the tier a user's single command gets (gmpc/geometry/_tiers.py), whatever
+    the tests before it fitted in this process."""
+    from gmpc.geometry import _tiers
+
+    monkeypatch.setattr(_tiers, "_spent", 0.0)
+    monkeypatch.setattr(_tiers, "_switched", False)
+    monkeypatch.setattr(_tiers, "_families", {})
+
 PAGES = sorted(DOCS.glob("*.md")) + [ROOT / "README.md"]
 _LINKED = ("datasets", "programs", "docs")
 
