@@ -101,7 +101,7 @@ def circle_result(plane: Plane, c: np.ndarray, contacts, *, method: str, kind: s
         covariance=None, parameter_names=names, condition_number=float(condition),
         iterations=int(iterations), certified=bool(certified),
         contacts=tuple(Contact(index=int(i), role=role, deviation=float(dev[i]))
-                       for i, role in contacts),
+                       for i, role in (sorted(contacts) if kind == "mz" else contacts)),
         notes=tuple(notes))
 
 

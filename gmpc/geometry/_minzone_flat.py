@@ -253,7 +253,12 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
 
 def _build(points, centroid, scale, normal, width, mid, dev, contacts, notes, condition,
            iterations, certified, algorithm):
-    """The LineFit or PlaneFit of a zone: normal oriented, deviations in input units."""
+    """The LineFit or PlaneFit of a zone: normal oriented, deviations in input units.
+
+    Contacts are listed by point index, so that both tiers (whose exchanges may pivot
+    in another order) report them alike.
+    """
+    contacts = tuple(sorted(contacts, key=lambda c: c.index))
     n, d = points.shape
     rms = math.sqrt(float(dev @ dev) / n)
     point = centroid + scale * mid * normal

@@ -73,7 +73,7 @@ def circle_zone_compiled(points: np.ndarray):
             condition_number=cond, iterations=int(iters), certified=True,
             contacts=tuple(Contact(index=int(i), role="outer" if s > 0 else "inner",
                                    deviation=float(dev[i]))
-                           for i, s in zip(idx.tolist(), sgn.tolist(), strict=True)),
+                           for i, s in sorted(zip(idx.tolist(), sgn.tolist(), strict=True))),
             notes=())
     plane = Plane(points)
     q, tol = plane.q, plane.tol

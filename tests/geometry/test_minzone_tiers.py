@@ -114,9 +114,9 @@ def test_tiers_agree_on_random_small_sets(kind):
         assert a.certified == b.certified
         assert np.abs(a.center - b.center).max() <= ZONE_ULP * EPS * size * cond * 1e3
         if a.certified:
-            # The same contacts (their order follows the exchange's pivots).
-            assert sorted((c.index, c.role) for c in a.contacts) == \
-                sorted((c.index, c.role) for c in b.contacts)
+            # The same contacts, in the same order (by point index).
+            assert [(c.index, c.role) for c in a.contacts] == \
+                [(c.index, c.role) for c in b.contacts]
     print(f"{kind}: worst {worst:.2f} eps*size*cond, compiled settled {settled}")
     if kind in NEAR_ROUND:
         assert settled >= 0.9 * SETS_PER_KIND
@@ -246,8 +246,8 @@ def test_straightness_and_flatness_tiers_agree(kind):
         worst = max(worst, err)
         assert err <= ZONE_ULP, (kind, err)
         assert a.certified == b.certified
-        assert sorted((c.index, c.role) for c in a.contacts) == \
-            sorted((c.index, c.role) for c in b.contacts)
+        assert [(c.index, c.role) for c in a.contacts] == \
+            [(c.index, c.role) for c in b.contacts]
         if pts.shape[0] <= 14:
             # Exhaustive enumeration of every zone through the points' pairs/triples,
             # in raw coordinates (its own rounding is about eps * size).
@@ -300,5 +300,5 @@ def test_circles_in_space_agree_on_both_tiers():
         cond = max(a.condition_number, b.condition_number)
         assert abs(a.form_error - b.form_error) <= ZONE_ULP * EPS * size * cond
         assert a.certified == b.certified
-        assert sorted((c.index, c.role) for c in a.contacts) == \
-            sorted((c.index, c.role) for c in b.contacts)
+        assert [(c.index, c.role) for c in a.contacts] == \
+            [(c.index, c.role) for c in b.contacts]
