@@ -12,13 +12,16 @@ import subprocess
 import sys
 import tempfile
 from collections.abc import Callable
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from gmpc.geometry import _tiers
+from tests.benchmarks._paired import paired_medians
 
-__all__ = ["on_tier", "first_call_ms", "same_as_engeom", "PEER_TOL"]
+__all__ = ["on_tier", "tier_state", "paired_on_tiers", "first_call_ms", "same_as_engeom",
+           "PEER_TOL"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 
@@ -53,6 +56,31 @@ def on_tier(tier: str, call: Callable[[], object]) -> Callable[[], object]:
             _tiers._mode, _tiers._switched = saved
 
     return run
+
+
+@contextmanager
+def tier_state(tier: str):
+    """Small fits on `tier` for the block, as a process has it (no per-call switch)."""
+    saved = _tiers._mode, _tiers._switched
+    _tiers._mode, _tiers._switched = ("never", False) if tier == "numpy" else ("always", True)
+    try:
+        yield
+    finally:
+        _tiers._mode, _tiers._switched = saved
+
+
+def paired_on_tiers(ours: Callable[[], object], theirs: Callable[[], object]):
+    """(compiled, numpy, peer) median seconds: each tier paired with the peer in turn.
+
+    The tier is set for the whole timing, not by a wrapper around every call (which
+    would add its own 0.4 us to a 5 us fit); the peer's figure is the one measured
+    beside the compiled tier.
+    """
+    with tier_state("compiled"):
+        t, te = paired_medians([ours, theirs])
+    with tier_state("numpy"):
+        tn, _ = paired_medians([ours, theirs])
+    return t, tn, te
 
 
 _SCRIPT = """

@@ -202,7 +202,12 @@ def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
     """Least squares on each tier against engeom, first calls, and minimum zone."""
     from engeom import geom2, geom3
 
-    from tests.benchmarks._small_calls import first_call_ms, on_tier, same_as_engeom
+    from tests.benchmarks._small_calls import (
+        first_call_ms,
+        on_tier,
+        paired_on_tiers,
+        same_as_engeom,
+    )
 
     n = 100
     ring = profile(KINDS[0], n, rng)
@@ -225,8 +230,8 @@ def small_table(rng) -> tuple[list[list[str]], list[list[str]]]:
         numpy_ = on_tier("numpy", lambda ours=ours, pts=pts: ours(pts))
         peer = theirs(pts)
         assert same_as_engeom(name, compiled(), peer) and same_as_engeom(name, numpy_(), peer)
-        t, tn, te = (1e3 * x for x in paired_medians(
-            [compiled, numpy_, lambda theirs=theirs, pts=pts: theirs(pts)]))
+        t, tn, te = (1e3 * x for x in paired_on_tiers(
+            lambda ours=ours, pts=pts: ours(pts), lambda theirs=theirs, pts=pts: theirs(pts)))
         rows.append([f"least squares {name}", f"{t:.4f}", f"{tn:.3f}", f"{te:.4f}",
                      f"{t / te:.1f}", f"{tn / te:.0f}", "2x engeom", _met(t <= 2 * te)])
         first.append([name] + [f"{first_call_ms(name, pts, who):.2f}"

@@ -155,8 +155,12 @@ def tier_table(rng) -> tuple[list[list[str]], list[list[str]]]:
     from engeom.geom2 import Circle2, Line2
     from engeom.geom3 import Plane3, Sphere3
 
-    from tests.benchmarks._paired import paired_medians
-    from tests.benchmarks._small_calls import first_call_ms, on_tier, same_as_engeom
+    from tests.benchmarks._small_calls import (
+        first_call_ms,
+        on_tier,
+        paired_on_tiers,
+        same_as_engeom,
+    )
 
     rows, first = [], []
     for n in (10, 100, 1000):
@@ -178,8 +182,8 @@ def tier_table(rng) -> tuple[list[list[str]], list[list[str]]]:
             peer = theirs(pts)
             assert same_as_engeom(name, compiled(), peer)
             assert same_as_engeom(name, numpy_(), peer)
-            t, tn, te = (1e3 * x for x in paired_medians(
-                [compiled, numpy_, lambda theirs=theirs, pts=pts: theirs(pts)]))
+            t, tn, te = (1e3 * x for x in paired_on_tiers(
+                lambda ours=ours, pts=pts: ours(pts), lambda theirs=theirs, pts=pts: theirs(pts)))
             rows.append([name, f"{n}", f"{t:.4f}", f"{tn:.3f}", f"{te:.4f}",
                          f"{t / te:.1f}", f"{tn / te:.0f}"])
             if n == 1000:
@@ -278,8 +282,9 @@ def main() -> None:
         "### Small sets: the compiled and numpy tiers",
         "Fits of up to 4096 points start on numpy and move to compiled kernels once their "
         "time adds up to the one-off cost of loading those (docs/least-squares.md, \"Small "
-        "fits\"). Compiled is the steady state after the switch. Paired medians (ms); "
-        "every timed result matched engeom's radius or normal to 1e-9.",
+        "fits\"). Compiled is the steady state after the switch (each tier timed for a "
+        "whole block, paired with engeom). Paired medians (ms); "
+        "every timed result matched engeom's radius, normal or direction to 1e-9.",
         markdown_table(["fit", "n", "gmpc compiled", "gmpc numpy", "engeom",
                         "compiled / engeom", "numpy / engeom"], tiers),
         "First call in a fresh process, imports excluded (median of 5 processes, ms): "
