@@ -34,13 +34,13 @@ _CIRCLE = taking_ownership(CircleFit)
 
 def tiered_zone(compiled: Callable[[np.ndarray], object | None],
                 numpy_fit: Callable[[np.ndarray], object], points: np.ndarray, *,
-                kernels: str = KERNELS, cold: float = COLD_CIRCLE):
+                kernels: str = KERNELS, cold: float | None = None):
     """Run a small minimum-zone fit compiled when the rule says so, else on numpy.
 
     `kernels` names the kernel module, whose disk cache the rule looks for, and
-    `cold` its compile cost in seconds.
+    `cold` its compile cost in seconds (default COLD_CIRCLE, read at the call).
     """
-    if _tiers.use_compiled(kernels, cold=cold):
+    if _tiers.use_compiled(kernels, cold=COLD_CIRCLE if cold is None else cold):
         out = compiled(np.ascontiguousarray(points, dtype=np.float64))
         return numpy_fit(points) if out is None else out
     t0 = time.perf_counter()

@@ -165,8 +165,9 @@ def test_small_minimum_zone_fits_and_a_cli_fit_do_not_load_the_compiler(tmp_path
 
 _SWITCH = """
 import sys, gmpc
-from gmpc.geometry import _tiers
-_tiers.SWITCH_COST_FRESH = _tiers.SWITCH_COST_COLD = 0.05
+from gmpc.geometry import _minzone_small, _tiers
+# Budgets scaled down, the cold-cache ones too: a fresh clone (CI) has no cache yet.
+_tiers.SWITCH_COST_FRESH = _tiers.SWITCH_COST_COLD = _minzone_small.COLD_CIRCLE = 0.05
 """ + _SETS + """
 first = gmpc.fit_circle(ring, method="minimum_zone")
 while _tiers._spent < 0.05:
