@@ -21,7 +21,7 @@ from ._minzone_kernel_common import (
 )
 
 # The helpers' source, pinned (see `_minzone_kernel_common`).
-_PINNED = {"_minzone_kernel_common": "03211365bc63"}
+_PINNED = {"_minzone_kernel_common": "a7a73b5062fd"}
 
 __all__ = ["circle_frame", "circle_summary"]
 

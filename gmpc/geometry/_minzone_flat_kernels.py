@@ -25,10 +25,11 @@ from ._minzone_kernel_common import dual_feasible as _dual_feasible
 from ._minzone_kernel_common import exchange as _exchange
 from ._minzone_kernel_common import extremes as _extremes
 from ._minzone_kernel_common import hull as _hull
+from ._minzone_kernel_common import origin_depth as _origin_depth
 from ._minzone_kernel_common import solve as _solve
 
 # The helpers' source, pinned (see `_minzone_kernel_common`).
-_PINNED = {"_minzone_kernel_common": "03211365bc63"}
+_PINNED = {"_minzone_kernel_common": "a7a73b5062fd"}
 
 __all__ = ["flat_zone"]
 
@@ -207,16 +208,7 @@ def _sharpness(x, idx, sgn):
         return 0.0
     if k == 1:
         return max(0.0, min(-pts[:, 0].min(), pts[:, 0].max()))
-    hull = _hull(pts)
-    h = hull.shape[0]
-    if h < 3:
-        return 0.0
-    best = math.inf
-    for e in range(h):
-        nx = (e + 1) % h
-        ex, ey = hull[nx, 0] - hull[e, 0], hull[nx, 1] - hull[e, 1]
-        best = min(best, (ex * (-hull[e, 1]) - ey * (-hull[e, 0])) / math.hypot(ex, ey))
-    return max(0.0, best)
+    return _origin_depth(pts)
 
 
 @jit

@@ -16,8 +16,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["solve", "basis", "dual_feasible", "exchange", "cross", "hull", "extremes",
-           "least_axis", "condition"]
+__all__ = ["solve", "basis", "dual_feasible", "exchange", "cross", "hull",
+           "origin_depth", "extremes", "least_axis", "condition"]
 
 
 @jit
@@ -186,6 +186,24 @@ def hull(pts):
         res[j] = out[i]
         j += 1
     return res
+
+
+@jit
+def origin_depth(pts):
+    """How far the origin lies inside the hull of 2-D `pts` (0 outside or when flat).
+
+    The least distance from the origin to an edge line of the counter-clockwise hull.
+    """
+    h_pts = hull(pts)
+    h = h_pts.shape[0]
+    if h < 3:
+        return 0.0
+    best = math.inf
+    for e in range(h):
+        nx = (e + 1) % h
+        ex, ey = h_pts[nx, 0] - h_pts[e, 0], h_pts[nx, 1] - h_pts[e, 1]
+        best = min(best, (ex * (-h_pts[e, 1]) - ey * (-h_pts[e, 0])) / math.hypot(ex, ey))
+    return max(0.0, best)
 
 
 @jit

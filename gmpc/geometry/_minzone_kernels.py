@@ -25,11 +25,11 @@ from ._jit import jit
 from ._minzone_kernel_common import dual_feasible as _dual_feasible
 from ._minzone_kernel_common import exchange as _exchange
 from ._minzone_kernel_common import extremes as _extremes
-from ._minzone_kernel_common import hull as _hull
+from ._minzone_kernel_common import origin_depth as _origin_depth
 from ._minzone_kernel_common import solve as _solve
 
 # The helpers' source, pinned (see `_minzone_kernel_common`).
-_PINNED = {"_minzone_kernel_common": "03211365bc63"}
+_PINNED = {"_minzone_kernel_common": "a7a73b5062fd"}
 
 __all__ = ["circle_zone"]
 
@@ -201,17 +201,7 @@ def _sharpness(lower, upper):
             pts[k, 0] = lower[i, 0] - upper[j, 0]
             pts[k, 1] = lower[i, 1] - upper[j, 1]
             k += 1
-    hull = _hull(pts)
-    h = hull.shape[0]
-    if h < 3:
-        return 0.0
-    best = math.inf
-    for e in range(h):
-        nx = (e + 1) % h
-        ex, ey = hull[nx, 0] - hull[e, 0], hull[nx, 1] - hull[e, 1]
-        d = (ex * (-hull[e, 1]) - ey * (-hull[e, 0])) / math.hypot(ex, ey)
-        best = min(best, d)
-    return max(0.0, best)
+    return _origin_depth(pts)
 
 
 @jit
