@@ -134,8 +134,10 @@ def owned(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def taking_ownership(cls: type[T], *, read_only: bool = False) -> Callable[..., T]:
-    """A keyword-only constructor of `cls` for hot paths that own their arrays.
+def taking_ownership(cls: type[T], *, read_only: bool = False,
+                     order: tuple[str, ...] | None = None,
+                     fixed: dict[str, Any] | None = None) -> Callable[..., T]:
+    """A constructor of `cls` for hot paths that own their arrays.
 
     It builds the same object as ``cls(...)`` from freshly computed float arrays, which
     it marks read-only in place (as `owned` does) instead of copying, and it fills the
@@ -143,6 +145,12 @@ def taking_ownership(cls: type[T], *, read_only: bool = False) -> Callable[..., 
     constructor and its ``__post_init__``. Only for arrays nobody else holds. With
     `read_only` the arrays must already be read-only (views of one buffer that was
     marked so: one call instead of one per array, 0.2 us each).
+
+    Keyword-only by default. With `order`, the names of the fields the constructor
+    takes positionally, in that order, and with `fixed` the values of all the others
+    (immutable, and the same in every result it builds): binding 17 keywords costs about 1 us more
+    than a few positions, which matters to 5 us fits. The names are checked against
+    the fields here, so a renamed or added field fails at import, not silently.
 
     The slots are filled on an unfrozen twin of `cls` (same bases, same slots, so the
     same memory layout) whose instance then becomes a `cls` by ``__class__``
@@ -154,10 +162,21 @@ def taking_ownership(cls: type[T], *, read_only: bool = False) -> Callable[..., 
     twin = type(cls.__name__, cls.__bases__, {"__slots__": names})
     if cls.__dict__.get("__slots__") != names:  # a layout the twin would not match
         raise TypeError(f"{cls.__name__} keeps some fields outside its own slots.")
+    fixed = dict(fixed or {})
+    if set(fixed) - set(names):
+        raise TypeError(f"fixed names fields {cls.__name__} does not have: "
+                        f"{', '.join(sorted(set(fixed) - set(names)))}.")
+    if order is not None and sorted((*order, *fixed)) != sorted(names):
+        raise TypeError(f"order and fixed must name each field of {cls.__name__} once: "
+                        f"{', '.join(names)}.")
     ns: dict[str, Any] = {"_new": object.__new__, "_cls": cls, "_twin": twin}
     params, body = [], []
     for f in fields:
-        if f.default is dataclasses.MISSING:
+        if f.name in fixed:
+            ns[f"_fixed_{f.name}"] = fixed[f.name]
+            body.append(f"    obj.{f.name} = _fixed_{f.name}")
+            continue
+        if f.default is dataclasses.MISSING or order is not None:
             params.append(f.name)
         else:
             ns[f"_default_{f.name}"] = f.default
@@ -166,7 +185,8 @@ def taking_ownership(cls: type[T], *, read_only: bool = False) -> Callable[..., 
             body.append(f"    if {f.name} is not None:\n"
                         f"        {f.name}.setflags(write=False)")
         body.append(f"    obj.{f.name} = {f.name}")
-    src = (f"def make(*, {', '.join(params)}):\n    obj = _new(_twin)\n" + "\n".join(body)
+    signature = ", ".join(order) if order is not None else f"*, {', '.join(params)}"
+    src = (f"def make({signature}):\n    obj = _new(_twin)\n" + "\n".join(body)
            + "\n    obj.__class__ = _cls\n    return obj\n")
     exec(src, ns)  # noqa: S102 - built from the class's own field names only
     return ns["make"]

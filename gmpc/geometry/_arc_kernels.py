@@ -61,19 +61,34 @@ def _scan_buckets(bk):
     """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
 
     Gaps between buckets are ranked by `_gap_key` on directions rebuilt from the
-    pseudo-angles. Returns (p_from, p_to, key); key is 4 when every point has one
-    direction.
+    pseudo-angles. The pseudo-angle grows at 1/2 to 1 times the angle's rate, so a
+    gap's angle lies between its pseudo-angle span and twice that: only gaps spanning
+    at least half the widest span can be the largest, and only those are ranked
+    (the same result as ranking all). Returns (p_from, p_to, key); key is 4 when every
+    point has one direction.
     """
+    nb = bk.shape[0]
     first = -1
     last = -1
-    best = -1.0
-    pa = pb = 0.0
-    for b in range(bk.shape[0]):
+    widest = 0.0
+    for b in range(nb):
         if bk[b, 0] == np.inf:
             continue
         if first < 0:
             first = b
         else:
+            widest = max(widest, bk[b, 0] - bk[last, 1])
+        last = b
+    wrap = bk[first, 0] + 4.0 - bk[last, 1]
+    # Less than half the widest span (with room for rounding): never the largest.
+    floor = 0.5 * max(widest, wrap) - 1e-12
+    best = -1.0
+    pa = pb = 0.0
+    last = first
+    for b in range(first + 1, nb):
+        if bk[b, 0] == np.inf:
+            continue
+        if bk[b, 0] - bk[last, 1] >= floor:
             ax, ay = _direction(bk[last, 1])
             bx, by = _direction(bk[b, 0])
             key = _gap_key(ax, ay, bx, by)
@@ -146,36 +161,50 @@ def arc_gap(x, y, cx, cy):
     return gap
 
 
+@jit(reorder_sums=True)
+def _square_sum_below(rr, top):
+    """Subtract `top` from every rr; return the sum of squares of the results."""
+    ss = 0.0
+    for i in range(rr.size):
+        rr[i] -= top
+        ss += rr[i] * rr[i]
+    return ss
+
+
 @jit
-def profile_pass(pts, cx, cy, rr):
+def profile_pass(pts, o0, o1, c0, c1, rr):
     """Radii, their range and RMS about the largest, and the arc coverage, in one pass.
 
-    Fills rr with distance - r_out for the 2-D points about (cx, cy), where r_out is
-    the largest distance. Returns (r_in, r_out, rms, coverage). The first bucket pass
-    of `arc_gap` rides along with the distances; only when it cannot settle the gap
-    does `arc_gap` run on its own. The distances and pseudo-angles are computed in a
-    loop of their own, without branches, which the compiler vectorises (a third
-    faster than one loop that also fills the buckets).
+    The centre is (o0 + c0, o1 + c1), and offsets are taken as (p - o) - c: with o a
+    data point and c small, they keep their precision however far the data lie from
+    the origin. On entry rr holds the squared distances of the 2-D points from the
+    centre, as the enclosing pass leaves them; on return, distance - r_out, where
+    r_out is the largest distance. Returns (r_in, r_out, rms, coverage). The first
+    bucket pass of `arc_gap` rides along; only when it cannot settle the gap does
+    `arc_gap` run on its own. Roots and pseudo-angles are computed in loops of their
+    own, without branches, which the compiler vectorises (a third faster than one
+    loop that also fills the buckets).
     """
     n = pts.shape[0]
     nb = max(8, n // 4)
-    pseudo = np.empty(n)
-    centred = False
-    for i in range(n):
-        dx = pts[i, 0] - cx
-        dy = pts[i, 1] - cy
-        rr[i] = math.sqrt(dx * dx + dy * dy)
-        s = abs(dx) + abs(dy)
-        centred |= s == 0.0
-        t = dx / s if s > 0.0 else 0.0
-        pseudo[i] = 1.0 - t if dy >= 0.0 else 3.0 + t
-    if centred:  # a point at the centre: _pseudo_angle's own rule
-        for i in range(n):
-            pseudo[i] = _pseudo_angle(pts[i, 0] - cx, pts[i, 1] - cy)
+    # Roots, then pseudo-angles, in two loops: fused, they run at half the speed
+    # (square roots and divisions share one unit).
     lo, hi = math.inf, -math.inf
+    for i in range(n):
+        rr[i] = math.sqrt(rr[i])
     for i in range(n):
         lo = min(lo, rr[i])
         hi = max(hi, rr[i])
+    pseudo = np.empty(n)
+    for i in range(n):
+        dx = (pts[i, 0] - o0) - c0
+        dy = (pts[i, 1] - o1) - c1
+        s = abs(dx) + abs(dy)
+        t = dx / s if s > 0.0 else 0.0
+        pseudo[i] = 1.0 - t if dy >= 0.0 else 3.0 + t
+    if lo == 0.0:  # a point at (or within underflow of) the centre: the careful rule
+        for i in range(n):
+            pseudo[i] = _pseudo_angle((pts[i, 0] - o0) - c0, (pts[i, 1] - o1) - c1)
     bk = _empty_buckets(nb)
     per = nb / 4.0
     for i in range(n):
@@ -183,37 +212,42 @@ def profile_pass(pts, cx, cy, rr):
         b = min(int(p * per), nb - 1)
         bk[b, 0] = min(bk[b, 0], p)
         bk[b, 1] = max(bk[b, 1], p)
-    ss = 0.0
-    for i in range(n):
-        rr[i] -= hi
-        ss += rr[i] * rr[i]
+    ss = _square_sum_below(rr, hi)
     gap = 2.0 * math.pi
     if n >= 2:
         pa, pb, key = _scan_buckets(bk)
         if key < 4.0:
             gap = _angle_between(pa, pb)
             if gap < 8.0 / nb:
-                pa, pb, key = _bucket_gap(pts[:, 0], pts[:, 1], cx, cy, (4 * n) // 3 + 8)
+                pa, pb, key = _bucket_gap(pts[:, 0], pts[:, 1], o0 + c0, o1 + c1,
+                                          (4 * n) // 3 + 8)
                 gap = _angle_between(pa, pb)
     return lo, hi, math.sqrt(ss / n), 2.0 * math.pi - gap
 
 
 @jit
 def quadrants_occupied(x, y, cx, cy):
-    """Whether each open quadrant about (cx, cy) holds a point (then every gap < pi)."""
+    """Whether each open quadrant about (cx, cy) holds a point (then every gap < pi).
+
+    The points are visited in 16 interleaved sweeps, so that a profile probed in
+    sequence round the circle shows all four quadrants within a few points too.
+    """
     q1 = q2 = q3 = q4 = False
-    for i in range(x.shape[0]):
-        dx, dy = x[i] - cx, y[i] - cy
-        if dx > 0.0 and dy > 0.0:
-            q1 = True
-        elif dx < 0.0 and dy > 0.0:
-            q2 = True
-        elif dx < 0.0 and dy < 0.0:
-            q3 = True
-        elif dx > 0.0 and dy < 0.0:
-            q4 = True
-        if q1 and q2 and q3 and q4:
-            return True
+    n = x.shape[0]
+    step = 16 if n >= 64 else 1
+    for s in range(step):
+        for i in range(s, n, step):
+            dx, dy = x[i] - cx, y[i] - cy
+            if dx > 0.0 and dy > 0.0:
+                q1 = True
+            elif dx < 0.0 and dy > 0.0:
+                q2 = True
+            elif dx < 0.0 and dy < 0.0:
+                q3 = True
+            elif dx > 0.0 and dy < 0.0:
+                q4 = True
+            if q1 and q2 and q3 and q4:
+                return True
     return False
 
 

@@ -73,6 +73,20 @@ def _d2(pts, i, d, x0, x1, x2):
     return t0 * t0 + t1 * t1 + t2 * t2
 
 
+@jit
+def _d2_from(pts, i, origin, c):
+    """Squared distance from row i to origin + c, from the offsets (p - origin) - c.
+
+    Not p - (origin + c): the centre's rounding in input coordinates (an ulp of 1e6 is
+    1e-10) would swamp the rounding allowance of a small feature far from the origin.
+    """
+    s = 0.0
+    for k in range(pts.shape[1]):
+        t = (pts[i, k] - origin[k]) - c[k]
+        s += t * t
+    return s
+
+
 # --- balls through at most d + 1 boundary points -------------------------------------
 # Centres are carried as three scalars (the third 0 for circles): small arrays here
 # would live in memory and cost more than the arithmetic.
@@ -326,12 +340,8 @@ def enclose_from(pts, origin, tol, arg, max_passes):
         lim = (r + tol) * (r + tol)
         nv = 0
         low = 0  # slot of the smallest kept violation once the buffer is full
-        # The centre in input coordinates; c itself is small, so this is exact enough
-        # next to the rounding allowance.
-        x0, x1 = origin[0] + c[0], origin[1] + c[1]
-        x2 = origin[2] + c[2] if d == 3 else 0.0
         for i in range(n):
-            d2 = _d2(pts, i, d, x0, x1, x2)
+            d2 = _d2_from(pts, i, origin, c)
             if d2 <= lim:
                 continue
             if nv < keep:
@@ -471,8 +481,6 @@ def certified(pts, origin, c, r, support, tol):
         for k in range(d):
             u[a, k] = (pts[support[a], k] - origin[k] - c[k]) / r
     lim = (r - tol) * (r - tol) if r > tol else 0.0
-    x0, x1 = origin[0] + c[0], origin[1] + c[1]
-    x2 = origin[2] + c[2] if d == 3 else 0.0
     for _ in range(64):
         lam, miss = support_weights(u[:m])
         if lam.size == 0:
@@ -497,7 +505,7 @@ def certified(pts, origin, c, r, support, tol):
                 g[k] += lam[a] * u[a, k]
         best, arg = 0.0, -1
         for i in range(n):
-            if _d2(pts, i, d, x0, x1, x2) < lim:
+            if _d2_from(pts, i, origin, c) < lim:
                 continue
             t = 0.0
             for k in range(d):

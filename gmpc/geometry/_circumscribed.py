@@ -22,7 +22,28 @@ __all__ = ["circle_minimum_circumscribed", "sphere_minimum_circumscribed", "min_
 _CIRCLE = taking_ownership(CircleFit, read_only=True)
 _SPHERE = taking_ownership(SphereFit)
 _CONTACT = taking_ownership(Contact)
+_OUTER = taking_ownership(Contact, order=("index", "deviation"), fixed={"role": "outer"})
+_ALGORITHM = "Welzl on a working set checked against all points"
+# The fused kernels' results, built positionally (see `taking_ownership`).
+_FIXED = {"method": "minimum_circumscribed", "algorithm": _ALGORITHM, "covariance": None,
+          "condition_number": 1.0}
+_CIRCLE_AT = taking_ownership(
+    CircleFit, read_only=True,
+    order=("n_points", "center", "inner_radius", "outer_radius", "radius", "form_error",
+           "deviations", "rms", "arc_coverage", "iterations", "certified", "contacts",
+           "notes"),
+    fixed={**_FIXED, "normal": None, "parameter_names": ("center_x", "center_y", "radius")})
+_SPHERE_AT = taking_ownership(
+    SphereFit, read_only=True,
+    order=("n_points", "center", "inner_radius", "outer_radius", "radius", "form_error",
+           "deviations", "rms", "iterations", "certified", "contacts", "notes"),
+    fixed={**_FIXED, "parameter_names": ("center_x", "center_y", "center_z", "radius")})
 _F64 = np.dtype(np.float64)
+# The fused kernels' layouts (`_mcc_kernels.CIRCLE_HEAD`, `SPHERE_HEAD`; a test checks
+# they agree) and rounding allowance, here so that a call looks nothing up.
+_CIRCLE_HEAD = 15
+_SPHERE_HEAD = 16
+_TOL = rounding_tol(1.0)
 
 
 def _kernels():
@@ -80,28 +101,25 @@ def _circle_2d(points: np.ndarray, check: bool = False) -> CircleFit | None:
 
     None when the data are nearly collinear or, with `check`, fail the input checks.
     """
-    k = _mcc()
+    k = _loaded[0] if _loaded else _mcc()
     n = points.shape[0]
-    out = np.empty(k.CIRCLE_HEAD + n)
-    status = k.mcc_circle(points, out, check, rounding_tol(1.0))
-    if status == 3:
-        raise ConvergenceError("the minimum circumscribed ball did not converge.")
+    out = np.empty(_CIRCLE_HEAD + n)
+    status = k.mcc_circle(points, out, check, _TOL)
     if status:
+        if status == 3:
+            raise ConvergenceError("the minimum circumscribed ball did not converge.")
         return None
     out.setflags(write=False)
-    cx, cy, r_in, r_out, rms, cover, chord, passes, certified, *support = (
-        out[:k.CIRCLE_HEAD].tolist())
-    dev = out[k.CIRCLE_HEAD:]
-    return _CIRCLE(
-        method="minimum_circumscribed", algorithm=_ALGORITHM, n_points=n,
-        center=out[:2], radius=r_out, inner_radius=r_in, outer_radius=r_out,
-        normal=None, form_error=r_out - r_in, deviations=dev, rms=rms,
-        arc_coverage=cover,
-        covariance=None, parameter_names=("center_x", "center_y", "radius"),
-        condition_number=1.0, iterations=int(passes), certified=bool(certified),
-        contacts=tuple([_CONTACT(index=i, role="outer", deviation=float(dev[i]))
-                        for i in map(int, support) if i >= 0]),
-        notes=_notes(certified, () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)))
+    (cx, cy, r_in, r_out, rms, cover, chord, passes, certified, i0, i1, i2, e0, e1,
+     e2) = out[:_CIRCLE_HEAD].tolist()
+    if i2 >= 0:
+        contacts = (_OUTER(int(i0), e0), _OUTER(int(i1), e1), _OUTER(int(i2), e2))
+    else:  # two points on a diameter
+        contacts = (_OUTER(int(i0), e0), _OUTER(int(i1), e1))
+    notes = () if chord < 0 else (_ARC_NOTE.format(math.degrees(chord)),)
+    return _CIRCLE_AT(n, out[:2], r_in, r_out, r_out, r_out - r_in, out[_CIRCLE_HEAD:],
+                      rms, cover, int(passes), certified > 0.0, contacts,
+                      notes if certified else (*notes, _UNPROVEN))
 
 
 def quick(feature: str, points: object) -> CircleFit | SphereFit | None:
@@ -123,7 +141,6 @@ def quick(feature: str, points: object) -> CircleFit | SphereFit | None:
     return None
 
 
-_ALGORITHM = "Welzl on a working set checked against all points"
 _UNPROVEN = ("not certified: the centre could not be shown to lie in the hull of the "
              "contacts (weights >= -1e-9, residual <= 1e-9), so the ball may not be the "
              "smallest")
@@ -161,18 +178,26 @@ def circle_minimum_circumscribed(points: np.ndarray) -> CircleFit:
 
 def _sphere_compiled(points: np.ndarray, check: bool = False) -> SphereFit | None:
     """The fused kernel's sphere; None for data that may be collinear or coplanar."""
-    k = _mcc()
+    k = _loaded[0] if _loaded else _mcc()
     n = points.shape[0]
-    out = np.empty(k.SPHERE_HEAD + n)
-    status = k.mcc_sphere(points, out, check, rounding_tol(1.0))
-    if status == 3:
-        raise ConvergenceError("the minimum circumscribed ball did not converge.")
+    out = np.empty(_SPHERE_HEAD + n)
+    status = k.mcc_sphere(points, out, check, _TOL)
     if status:
+        if status == 3:
+            raise ConvergenceError("the minimum circumscribed ball did not converge.")
         return None
     out.setflags(write=False)  # and with it the views the result holds
-    x, y, z, r_in, r_out, rms, passes, certified, *support = out[:k.SPHERE_HEAD].tolist()
-    return _sphere_result(out[:3], out[k.SPHERE_HEAD:], rms, r_in, r_out,
-                          [int(i) for i in support if i >= 0], passes, certified, ())
+    (x, y, z, r_in, r_out, rms, passes, certified, i0, i1, i2, i3, e0, e1, e2,
+     e3) = out[:_SPHERE_HEAD].tolist()
+    if i3 >= 0:
+        contacts = (_OUTER(int(i0), e0), _OUTER(int(i1), e1), _OUTER(int(i2), e2),
+                    _OUTER(int(i3), e3))
+    else:  # two or three contacts
+        contacts = tuple([_OUTER(int(i), e) for i, e in ((i0, e0), (i1, e1), (i2, e2))
+                          if i >= 0])
+    return _SPHERE_AT(n, out[:3], r_in, r_out, r_out, r_out - r_in, out[_SPHERE_HEAD:],
+                      rms, int(passes), certified > 0.0, contacts,
+                      () if certified else (_UNPROVEN,))
 
 
 def sphere_minimum_circumscribed(points: np.ndarray) -> SphereFit:

@@ -17,9 +17,23 @@ import numba
 __all__ = ["jit"]
 
 
-def jit(func: Callable[..., Any]) -> Callable[..., Any]:
-    """Compile `func` in nopython mode, cached on disk where a cache can be written."""
-    try:
-        return numba.njit(cache=True, nogil=True)(func)
-    except RuntimeError:  # "cannot cache function ...: no locator available"
-        return numba.njit(cache=False, nogil=True)(func)
+def jit(func: Callable[..., Any] | None = None, *, reorder_sums: bool = False) -> Any:
+    """Compile `func` in nopython mode, cached on disk where a cache can be written.
+
+    With ``reorder_sums=True`` (as ``@jit(reorder_sums=True)``) the compiler may reorder
+    floating-point sums and fuse multiply-adds, which lets it vectorise reductions
+    (4 times faster on long sums). Only for functions whose sole rounding-sensitive
+    work is such a sum, where the order of terms does not matter to the answer; NaN
+    and infinity keep their IEEE meaning.
+    """
+    options: dict[str, Any] = {"nogil": True}
+    if reorder_sums:
+        options["fastmath"] = {"reassoc", "contract"}
+
+    def compile_(f: Callable[..., Any]) -> Callable[..., Any]:
+        try:
+            return numba.njit(cache=True, **options)(f)
+        except RuntimeError:  # "cannot cache function ...: no locator available"
+            return numba.njit(cache=False, **options)(f)
+
+    return compile_ if func is None else compile_(func)

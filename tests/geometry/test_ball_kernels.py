@@ -113,18 +113,26 @@ def _angles(p, c):
 
 
 def test_mcc_sphere_certified_on_cospherical_points():
-    # 2e5 points on one sphere (seed found by search): the working set's own support
-    # holds the centre just outside its tetrahedron (a weight of about -5e-5), and
-    # only other points of the sphere, every one a contact, prove the ball optimal.
+    # Points on one sphere, and a support whose tetrahedron leaves the centre outside
+    # (all four in one cap): the support alone proves nothing, and only other points
+    # of the sphere, every one a contact, prove the ball optimal. A working set can
+    # end on such a support on cospherical data (a 2e5-point seed once did).
     from gmpc.geometry import _ball_kernels
 
     rng = np.random.default_rng(1)
-    p = rng.normal(size=(200_000, 3))
+    p = rng.normal(size=(20_000, 3))
     p = 12.7 * p / np.linalg.norm(p, axis=1)[:, None] + [5.0, 6.0, 7.0]
-    fit = gmpc.fit_sphere(p, method="minimum_circumscribed")
-    support = [c.index for c in fit.contacts]
-    u = (p[support] - fit.center) / fit.radius
+    centre = np.array([5.0, 6.0, 7.0])
+    cap = np.flatnonzero((p - centre) @ [0.0, 0.0, 1.0] > 12.0)[:4]
+    u = (p[cap] - centre) / 12.7
     assert not _ball_kernels.hull_certificate(u)
+    origin = p[0].copy()
+    r = float(np.linalg.norm(p - centre, axis=1).max())
+    assert _ball_kernels.certified(p, origin, centre - origin, r, cap, 1e-12 * 20)
+    # Half the sphere: the centre is not optimal, whatever the contacts.
+    half = np.ascontiguousarray(p[(p - centre)[:, 2] > 0.0])
+    assert not _ball_kernels.certified(half, origin, centre - origin, r, cap, 1e-12 * 20)
+    fit = gmpc.fit_sphere(p, method="minimum_circumscribed")
     assert fit.certified
     assert fit.radius == pytest.approx(12.7, rel=1e-14)
     assert np.linalg.norm(p - fit.center, axis=1).max() <= fit.radius * (1 + 1e-15)
