@@ -16,7 +16,17 @@ import math
 import numpy as np
 
 from ._jit import jit
-from ._kernel_linalg import centre, checked, derived, norm, orient, quad, sym_eig
+from ._kernel_linalg import (
+    COORDINATE_LIMIT,
+    EXTENT_FLOOR,
+    centre,
+    checked,
+    derived,
+    norm,
+    orient,
+    quad,
+    sym_eig,
+)
 
 __all__ = ["line_fit", "plane_fit", "LINE_HEAD", "PLANE_HEAD"]
 
@@ -81,21 +91,31 @@ def _along(q, v, out):
 
 
 @jit
-def _line2(points, out):
+def _line2(points, out, check):
     """The 2-D line of `line_fit` in four passes with every sum in a scalar.
 
     The same steps as the general kernel (centroid, principal axis of the Gram
     matrix, one tilt correction, orientation, deviations, normal equations), with the
     centred coordinates recomputed in each pass instead of stored and the 2 x 2
-    eigenproblem and inverse in closed form.
+    eigenproblem and inverse in closed form. With `check`, the first pass also makes
+    the checks of `checked(points, 2)`: a positive extent proves two distinct rows.
     """
     n = points.shape[0]
     r0 = points[0, 0]
     r1 = points[0, 1]
     m0 = m1 = 0.0
+    ok = True
+    l0 = l1 = h0 = h1 = 0.0
     for i in range(n):
-        m0 += points[i, 0] - r0
-        m1 += points[i, 1] - r1
+        x, y = points[i, 0], points[i, 1]
+        ok &= (abs(x) <= COORDINATE_LIMIT) & (abs(y) <= COORDINATE_LIMIT)
+        e0, e1 = x - r0, y - r1
+        l0, h0 = min(l0, e0), max(h0, e0)
+        l1, h1 = min(l1, e1), max(h1, e1)
+        m0 += e0
+        m1 += e1
+    if check and not (ok and max(h0 - l0, h1 - l1) >= EXTENT_FLOOR):
+        return 2
     m0 /= n
     m1 /= n
     g00 = g01 = g11 = 0.0
@@ -182,10 +202,10 @@ def _line2(points, out):
 def line_fit(points, out, check):
     """Least-squares line of (n, d) points into `out` (see LINE_HEAD); the status."""
     n, d = points.shape
+    if d == 2:
+        return _line2(points, out, check)
     if check and not checked(points, 2):
         return 2
-    if d == 2:
-        return _line2(points, out)
     dev = out[LINE_HEAD[3]:]
     q = np.empty((n, 3))
     centroid, _ = centre(points, False, q)

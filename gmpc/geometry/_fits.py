@@ -5,11 +5,14 @@ from __future__ import annotations
 from typing import Any
 
 from . import _circumscribed, _leastsq, _thesis
-from ._leastsq_small import quick
+from ._leastsq_small import LANES
 from ._registry import dispatch, register
 from ._results import CircleFit, CylinderFit, LineFit, PlaneFit, SphereFit
 
 __all__ = ["fit_line", "fit_plane", "fit_circle", "fit_sphere", "fit_cylinder"]
+
+_LINE_LANE, _PLANE_LANE = LANES["line"], LANES["plane"]
+_CIRCLE_LANE, _SPHERE_LANE = LANES["circle"], LANES["sphere"]
 
 register("line", "least_squares", dims=(2, 3), min_points=2)(_leastsq.line_least_squares)
 register("plane", "least_squares", dims=(3,), min_points=3)(_leastsq.plane_least_squares)
@@ -26,16 +29,13 @@ from . import _form3d, _minzone  # noqa: E402, F401  (the Chebyshev-type methods
 
 
 def _fit(feature: str, points: Any, method: str, options: dict[str, Any]):
-    """Fast lanes first, then the registry, which validates and names every error.
+    """The minimum-circumscribed fast lane, then the registry (which names every error).
 
-    The lanes: small least squares once compiled, and minimum circumscribed.
+    Each public fit tries its least-squares lane itself, before this: a 5 us line fit
+    notices even one call level.
     """
-    if not options:
-        fit = None
-        if method == "least_squares":
-            fit = quick(feature, points)
-        elif method == "minimum_circumscribed":
-            fit = _circumscribed.quick(feature, points)
+    if method == "minimum_circumscribed" and not options:
+        fit = _circumscribed.quick(feature, points)
         if fit is not None:
             return fit
     return dispatch(feature, points, method, options)
@@ -73,6 +73,10 @@ def fit_line(points: Any, *, method: str = "least_squares", **options: Any) -> L
     >>> round(fit.form_error, 6)
     0.120008
     """
+    if method == "least_squares" and not options:
+        fit = _LINE_LANE(points)
+        if fit is not None:
+            return fit
     return _fit("line", points, method, options)
 
 
@@ -93,6 +97,10 @@ def fit_plane(points: Any, *, method: str = "least_squares", **options: Any) -> 
     PlaneFit
         `form_error` is the flatness: the peak-to-valley of the signed deviations.
     """
+    if method == "least_squares" and not options:
+        fit = _PLANE_LANE(points)
+        if fit is not None:
+            return fit
     return _fit("plane", points, method, options)
 
 
@@ -128,6 +136,10 @@ def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) ->
     >>> round(fit.radius, 12), fit.center.round(12).tolist()
     (1.0, [0.0, 0.0])
     """
+    if method == "least_squares" and not options:
+        fit = _CIRCLE_LANE(points)
+        if fit is not None:
+            return fit
     return _fit("circle", points, method, options)
 
 
@@ -154,6 +166,10 @@ def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) ->
         `form_error` is the sphericity about the fitted centre; Chebyshev-type fits
         carry `contacts`, `certified` and `notes`.
     """
+    if method == "least_squares" and not options:
+        fit = _SPHERE_LANE(points)
+        if fit is not None:
+            return fit
     return _fit("sphere", points, method, options)
 
 

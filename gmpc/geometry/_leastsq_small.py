@@ -19,12 +19,35 @@ from .._results import taking_ownership
 from . import _tiers
 from ._results import CircleFit, LineFit, PlaneFit, SphereFit
 
-__all__ = ["SMALL", "tiered", "quick"]
+__all__ = ["SMALL", "tiered", "quick", "LANES"]
 
-_CIRCLE = taking_ownership(CircleFit, read_only=True)
-_SPHERE = taking_ownership(SphereFit, read_only=True)
-_PLANE = taking_ownership(PlaneFit, read_only=True)
-_LINE = taking_ownership(LineFit, read_only=True)
+# Results built positionally, the fields every result shares fixed (`taking_ownership`:
+# binding a dozen keywords costs more than a 5 us line fit's own Python).
+_NONE = {"contacts": (), "notes": ()}
+_RADIAL = ("n_points", "center", "radius", "inner_radius", "outer_radius", "form_error",
+           "deviations", "rms", "covariance", "condition_number", "iterations",
+           "certified")
+_GN = {"method": "least_squares", "algorithm": "gauss-newton", **_NONE}
+_CIRCLE = taking_ownership(
+    CircleFit, read_only=True, order=(*_RADIAL, "arc_coverage"),
+    fixed={**_GN, "normal": None, "parameter_names": ("center_x", "center_y", "radius")})
+_SPHERE = taking_ownership(
+    SphereFit, read_only=True, order=_RADIAL,
+    fixed={**_GN, "parameter_names": ("center_x", "center_y", "center_z", "radius")})
+_PLANE = taking_ownership(
+    PlaneFit, read_only=True,
+    order=("n_points", "point", "normal", "form_error", "deviations", "rms", "covariance",
+           "condition_number", "certified"),
+    fixed={"method": "least_squares",
+           "algorithm": "principal axes (Gram matrix + Gauss-Newton correction)",
+           "parameter_names": ("offset", "tilt_1", "tilt_2"), "iterations": 1, **_NONE})
+_LINE = taking_ownership(
+    LineFit, read_only=True,
+    order=("n_points", "point", "direction", "normal", "form_error", "deviations", "rms",
+           "covariance", "parameter_names", "condition_number", "certified"),
+    fixed={"method": "least_squares",
+           "algorithm": "principal axis (Gram matrix + Gauss-Newton correction)",
+           "iterations": 1, **_NONE})
 _F64 = np.dtype(np.float64)
 
 # Fits of at most this many points are "small": they may run on the compiled tier.
@@ -62,7 +85,7 @@ def _kernels():
     return _loaded
 
 
-def _radial(points: np.ndarray, check: bool, make, names: tuple[str, ...], **extra):
+def _radial(points: np.ndarray, check: bool, sphere: bool):
     n, d = points.shape
     m = d + 1
     head = d + m * m + 9
@@ -72,117 +95,94 @@ def _radial(points: np.ndarray, check: bool, make, names: tuple[str, ...], **ext
     out.setflags(write=False)  # and with it every view the result holds
     radius, lo, hi, rms, cover, cond, iters, has_cov, certified = (
         out[d + m * m:head].tolist())
-    if "normal" in extra:
-        extra["arc_coverage"] = cover
-    return make(
-        method="least_squares",
-        algorithm="gauss-newton",
-        n_points=n,
-        center=out[:d],
-        radius=radius,
-        inner_radius=radius + lo,
-        outer_radius=radius + hi,
-        form_error=hi - lo,
-        deviations=out[head:],
-        rms=rms,
-        covariance=out[d:d + m * m].reshape(m, m) if has_cov else None,
-        parameter_names=names,
-        condition_number=cond,
-        iterations=int(iters),
-        certified=bool(certified),
-        **extra,
-    )
+    args = (n, out[:d], radius, radius + lo, radius + hi, hi - lo, out[head:], rms,
+            out[d:d + m * m].reshape(m, m) if has_cov else None, cond, int(iters),
+            certified > 0.0)
+    return _SPHERE(*args) if sphere else _CIRCLE(*args, cover)
 
 
 def circle(points: np.ndarray, check: bool = False) -> CircleFit | None:
     """Least-squares circle of (n, 2) points on the compiled kernel."""
-    return _radial(points, check, _CIRCLE, ("center_x", "center_y", "radius"),
-                   normal=None)
+    return _radial(points, check, False)
 
 
 def sphere(points: np.ndarray, check: bool = False) -> SphereFit | None:
     """Least-squares sphere on the compiled kernel."""
-    return _radial(points, check, _SPHERE, ("center_x", "center_y", "center_z", "radius"))
+    return _radial(points, check, True)
 
 
 def plane(points: np.ndarray, check: bool = False) -> PlaneFit | None:
     """Least-squares plane on the compiled kernel."""
-    axis = _kernels()[0]
+    axis = _loaded[0] if _loaded else _kernels()[0]
     head = axis.PLANE_HEAD
-    out = np.empty(head + points.shape[0])
+    n = points.shape[0]
+    out = np.empty(head + n)
     if axis.plane_fit(points, out, check):
         return None
     out.setflags(write=False)
     lo, hi, rms, cond, has_cov, certified = out[15:head].tolist()
-    return _PLANE(
-        method="least_squares",
-        algorithm="principal axes (Gram matrix + Gauss-Newton correction)",
-        n_points=points.shape[0],
-        point=out[0:3],
-        normal=out[3:6],
-        form_error=hi - lo,
-        deviations=out[head:],
-        rms=rms,
-        covariance=out[6:15].reshape(3, 3) if has_cov else None,
-        parameter_names=("offset", "tilt_1", "tilt_2"),
-        condition_number=cond,
-        iterations=1,
-        certified=bool(certified),
-    )
+    return _PLANE(n, out[0:3], out[3:6], hi - lo, out[head:], rms,
+                  out[6:15].reshape(3, 3) if has_cov else None, cond, certified > 0.0)
 
 
 _LINE_NAMES = {2: ("offset", "angle"), 3: ("offset_1", "offset_2", "angle_1", "angle_2")}
 
 
+# The slices of `_axis_kernels.LINE_HEAD`'s layout, built once (a slice in an
+# expression is built at every call).
+_P2, _D2, _N2, _C2, _F2, _DEV2 = (slice(0, 2), slice(2, 4), slice(4, 6), slice(6, 10),
+                                  slice(10, 15), slice(15, None))
+_NAMES2 = _LINE_NAMES[2]
+
+
 def line(points: np.ndarray, check: bool = False) -> LineFit | None:
     """Least-squares line of 2-D or 3-D points on the compiled kernel."""
-    axis = _kernels()[0]
+    axis = _loaded[0] if _loaded else _kernels()[0]
     n, d = points.shape
-    head = axis.LINE_HEAD[d]
-    out = np.empty(head + n)
+    if d == 2:
+        out = np.empty(15 + n)
+        if axis.line_fit(points, out, check):
+            return None
+        out.setflags(write=False)  # and with it every view the result holds
+        form, rms, cond, has_cov, certified = out[_F2].tolist()
+        return _LINE(n, out[_P2], out[_D2], out[_N2], form, out[_DEV2], rms,
+                     out[_C2].reshape(2, 2) if has_cov else None, _NAMES2, cond,
+                     certified > 0.0)
+    out = np.empty(axis.LINE_HEAD[3] + n)
     if axis.line_fit(points, out, check):
         return None
     out.setflags(write=False)
-    m = 2 if d == 2 else 4
-    tail = 3 * d + m * m
-    form, rms, cond, has_cov, certified = out[tail:head].tolist()
-    return _LINE(
-        method="least_squares",
-        algorithm="principal axis (Gram matrix + Gauss-Newton correction)",
-        n_points=n,
-        point=out[0:d],
-        direction=out[d:2 * d],
-        normal=out[4:6] if d == 2 else None,
-        form_error=form,
-        deviations=out[head:],
-        rms=rms,
-        covariance=out[3 * d:tail].reshape(m, m) if has_cov else None,
-        parameter_names=_LINE_NAMES[d],
-        condition_number=cond,
-        iterations=1,
-        certified=bool(certified),
-    )
+    form, rms, cond, has_cov, certified = out[25:30].tolist()
+    return _LINE(n, out[0:3], out[3:6], None, form, out[30:], rms,
+                 out[9:25].reshape(4, 4) if has_cov else None, _LINE_NAMES[3], cond,
+                 certified > 0.0)
 
 
-# The fast lane: (dimensions, least number of points, builder) per feature, as the
-# registry validates them for method "least_squares".
-_QUICK = {"line": ((2, 3), 2, line), "plane": ((3,), 3, plane),
-          "circle": ((2,), 3, circle), "sphere": ((3,), 4, sphere)}
-
-
-def quick(feature: str, points: object):
-    """The least-squares fit of `points` straight on its kernel, or None.
+def _lane(dims: tuple[int, ...], least: int, build):
+    """The fast lane of one feature: its least-squares fit straight on the kernel.
 
     Only after the process has switched to the compiled tier, for a C-contiguous
     float64 array of a shape the fit accepts and at most SMALL rows; the kernel makes
-    `as_points`'s checks itself. None means: take the full path.
+    `as_points`'s checks itself. None means: take the full path. One closure per
+    feature, since a lookup and a call level are a tenth of a 5 us fit.
     """
-    if not _tiers._switched or type(points) is not np.ndarray:
+    def lane(points: object):
+        if (_tiers._switched and type(points) is np.ndarray and points.dtype is _F64
+                and points.ndim == 2 and points.flags.c_contiguous):
+            n, d = points.shape
+            if d in dims and least <= n <= SMALL:
+                return build(points, True)
         return None
-    if points.dtype is not _F64 or points.ndim != 2 or not points.flags.c_contiguous:
-        return None
-    dims, least, build = _QUICK[feature]
-    n, d = points.shape
-    if d not in dims or not least <= n <= SMALL:
-        return None
-    return build(points, True)
+
+    return lane
+
+
+# The lanes, with the dimensions and least number of points the registry accepts for
+# method "least_squares".
+LANES = {"line": _lane((2, 3), 2, line), "plane": _lane((3,), 3, plane),
+         "circle": _lane((2,), 3, circle), "sphere": _lane((3,), 4, sphere)}
+
+
+def quick(feature: str, points: object):
+    """The least-squares fit of `points` straight on its kernel, or None (see `_lane`)."""
+    return LANES[feature](points)

@@ -351,3 +351,10 @@ def test_the_compiled_checks_use_the_validation_limits():
 
     assert _kernel_linalg.COORDINATE_LIMIT == _validation.COORDINATE_LIMIT
     assert _kernel_linalg.EXTENT_FLOOR == _validation.EXTENT_FLOOR
+
+
+def test_line_layout_the_builder_spells_out():
+    from gmpc.geometry import _axis_kernels, _leastsq_small
+
+    assert _axis_kernels.LINE_HEAD[2] == _leastsq_small._DEV2.start == 15
+    assert _axis_kernels.LINE_HEAD[3] == 30

@@ -185,3 +185,4 @@ def test_quadrant_test_visits_every_point():
 def test_head_layouts_agree():
     assert _circumscribed._CIRCLE_HEAD == _mcc_kernels.CIRCLE_HEAD
     assert _circumscribed._SPHERE_HEAD == _mcc_kernels.SPHERE_HEAD
+
