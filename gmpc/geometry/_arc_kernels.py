@@ -60,41 +60,42 @@ def _empty_buckets(nb):
 def _scan_buckets(bk):
     """The pseudo-angles bounding the largest gap between consecutive non-empty buckets.
 
-    Gaps between buckets are ranked by `_gap_key` on directions rebuilt from the
-    pseudo-angles. The pseudo-angle grows at 1/2 to 1 times the angle's rate, so a
-    gap's angle lies between its pseudo-angle span and twice that: only gaps spanning
-    at least half the widest span can be the largest, and only those are ranked
-    (the same result as ranking all). Returns (p_from, p_to, key); key is 4 when every
-    point has one direction.
+    Gaps are measured between directions rebuilt from the pseudo-angles. Below a
+    quarter turn (positive dot product) the angle rises with cross / dot, so those gaps
+    are ranked by cross-multiplying, without a division; wider ones by `_gap_key`, and
+    any of them beats every narrower one. Returns (p_from, p_to, key), key being
+    `_gap_key` of the largest gap, or 4 when every point has one direction.
     """
     nb = bk.shape[0]
     first = -1
     last = -1
-    widest = 0.0
+    wide = -1.0  # the largest key among gaps of a quarter turn or more
+    dot_s, cross_s = 1.0, -1.0  # the largest gap below a quarter turn (none yet)
+    wa = wb = sa = sb = 0.0
     for b in range(nb):
         if bk[b, 0] == np.inf:
             continue
         if first < 0:
             first = b
         else:
-            widest = max(widest, bk[b, 0] - bk[last, 1])
-        last = b
-    wrap = bk[first, 0] + 4.0 - bk[last, 1]
-    # Less than half the widest span (with room for rounding): never the largest.
-    floor = 0.5 * max(widest, wrap) - 1e-12
-    best = -1.0
-    pa = pb = 0.0
-    last = first
-    for b in range(first + 1, nb):
-        if bk[b, 0] == np.inf:
-            continue
-        if bk[b, 0] - bk[last, 1] >= floor:
             ax, ay = _direction(bk[last, 1])
             bx, by = _direction(bk[b, 0])
-            key = _gap_key(ax, ay, bx, by)
-            if key > best:
-                best, pa, pb = key, bk[last, 1], bk[b, 0]
+            dot = ax * bx + ay * by
+            cross = ax * by - ay * bx
+            if dot > 0.0 and cross >= 0.0:
+                if cross * dot_s > cross_s * dot:
+                    dot_s, cross_s, sa, sb = dot, cross, bk[last, 1], bk[b, 0]
+            else:
+                key = _gap_key(ax, ay, bx, by)
+                if key > wide:
+                    wide, wa, wb = key, bk[last, 1], bk[b, 0]
         last = b
+    if wide >= 0.0:
+        best, pa, pb = wide, wa, wb
+    elif cross_s >= 0.0:
+        best, pa, pb = _pseudo_angle(dot_s, cross_s), sa, sb
+    else:
+        best, pa, pb = -1.0, 0.0, 0.0
     # The wrap-around gap, from the greatest pseudo-angle to the least.
     key = 4.0
     if bk[last, 1] != bk[first, 0]:
@@ -107,16 +108,36 @@ def _scan_buckets(bk):
 
 
 @jit
-def _bucket_gap(x, y, cx, cy, nb):
-    """`_scan_buckets` of the points' pseudo-angles about (cx, cy) in nb buckets.
+def _pseudo_angles(x, y, cx, cy, out):
+    """out[i] = the pseudo-angle of (x[i] - cx, y[i] - cy).
+
+    In a loop the compiler vectorises; a point at the centre takes `_pseudo_angle`'s
+    own rule.
+    """
+    n = x.shape[0]
+    centred = False
+    for i in range(n):
+        dx, dy = x[i] - cx, y[i] - cy
+        s = abs(dx) + abs(dy)
+        centred |= s == 0.0
+        t = dx / s if s > 0.0 else 0.0
+        out[i] = 1.0 - t if dy >= 0.0 else 3.0 + t
+    if centred:
+        for i in range(n):
+            out[i] = _pseudo_angle(x[i] - cx, y[i] - cy)
+
+
+@jit
+def _bucket_pseudo(pseudo, nb):
+    """`_scan_buckets` of the pseudo-angles in nb buckets.
 
     Buckets keep only their least and greatest pseudo-angle, updated by min and max:
     data-dependent branches here would cost more than the arithmetic.
     """
     bk = _empty_buckets(nb)
     per = nb / 4.0
-    for i in range(x.shape[0]):
-        p = _pseudo_angle(x[i] - cx, y[i] - cy)
+    for i in range(pseudo.shape[0]):
+        p = pseudo[i]
         b = min(int(p * per), nb - 1)
         bk[b, 0] = min(bk[b, 0], p)
         bk[b, 1] = max(bk[b, 1], p)
@@ -151,8 +172,10 @@ def arc_gap(x, y, cx, cy):
     if n < 2:
         return 2.0 * math.pi
     gap = 2.0 * math.pi
+    pseudo = np.empty(n)
+    _pseudo_angles(x, y, cx, cy, pseudo)
     for nb in (max(8, n // 4), (4 * n) // 3 + 8):
-        pa, pb, key = _bucket_gap(x, y, cx, cy, nb)
+        pa, pb, key = _bucket_pseudo(pseudo, nb)
         if key >= 4.0:
             return 2.0 * math.pi
         gap = _angle_between(pa, pb)
@@ -219,8 +242,7 @@ def profile_pass(pts, o0, o1, c0, c1, rr):
         if key < 4.0:
             gap = _angle_between(pa, pb)
             if gap < 8.0 / nb:
-                pa, pb, key = _bucket_gap(pts[:, 0], pts[:, 1], o0 + c0, o1 + c1,
-                                          (4 * n) // 3 + 8)
+                pa, pb, key = _bucket_pseudo(pseudo, (4 * n) // 3 + 8)
                 gap = _angle_between(pa, pb)
     return lo, hi, math.sqrt(ss / n), 2.0 * math.pi - gap
 

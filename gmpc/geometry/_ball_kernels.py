@@ -113,8 +113,29 @@ def _diametral(w, i, j, d):
 
 
 @jit
+def _sq(w, i, j, d):
+    """Squared distance between rows i and j."""
+    s = 0.0
+    for k in range(d):
+        t = w[i, k] - w[j, k]
+        s += t * t
+    return s
+
+
+@jit
 def _circumball3(w, i, j, k, d):
-    """Ball with rows i, j, k on its boundary, centred in their plane; r = -1 if collinear."""
+    """Ball with rows i, j, k on its boundary, centred in their plane; r = -1 if collinear.
+
+    Solved from the vertex opposite the longest side: from another vertex of a thin
+    triangle the edge vectors are nearly parallel and the centre loses digits.
+    """
+    ij = _sq(w, i, j, d)
+    jk = _sq(w, j, k, d)
+    ki = _sq(w, k, i, d)
+    if ij >= jk and ij >= ki:  # k is opposite the longest side
+        i, k = k, i
+    elif ki >= jk:  # j is
+        i, j = j, i
     p0, p1, p2 = _row(w, i, d)
     q0, q1, q2 = _row(w, j, d)
     s0, s1, s2 = _row(w, k, d)

@@ -122,22 +122,35 @@ def _circle_2d(points: np.ndarray, check: bool = False) -> CircleFit | None:
                       notes if certified else (*notes, _UNPROVEN))
 
 
-def quick(feature: str, points: object) -> CircleFit | SphereFit | None:
-    """The fast lane of ``fit_circle``/``fit_sphere(method="minimum_circumscribed")``.
+def circle_lane(points: object) -> CircleFit | None:
+    """The fast lane of ``fit_circle(method="minimum_circumscribed")``, or None.
 
-    A C-contiguous float64 array of 2-D (circle) or 3-D (sphere) points goes straight
-    to the fused kernel, which makes `as_points`'s checks itself; None means: take the
-    full path (other input, a check failing, data that may be degenerate).
+    A C-contiguous float64 array of 2-D points goes straight to the fused kernel,
+    which makes `as_points`'s checks itself; None means: take the full path (other
+    input, a check failing, data that may be degenerate).
     """
-    if type(points) is not np.ndarray or points.dtype is not _F64 or points.ndim != 2:
-        return None
-    if not points.flags.c_contiguous or points.shape[0] < 2:
-        return None
-    d = points.shape[1]
-    if feature == "circle" and d == 2:
+    if (type(points) is np.ndarray and points.dtype is _F64 and points.ndim == 2
+            and points.flags.c_contiguous and points.shape[1] == 2
+            and points.shape[0] >= 2):
         return _circle_2d(points, True)
-    if feature == "sphere" and d == 3:
+    return None
+
+
+def sphere_lane(points: object) -> SphereFit | None:
+    """The fast lane of ``fit_sphere(method="minimum_circumscribed")`` (as `circle_lane`)."""
+    if (type(points) is np.ndarray and points.dtype is _F64 and points.ndim == 2
+            and points.flags.c_contiguous and points.shape[1] == 3
+            and points.shape[0] >= 2):
         return _sphere_compiled(points, True)
+    return None
+
+
+def quick(feature: str, points: object) -> CircleFit | SphereFit | None:
+    """`circle_lane` or `sphere_lane` by feature name; None for other features."""
+    if feature == "circle":
+        return circle_lane(points)
+    if feature == "sphere":
+        return sphere_lane(points)
     return None
 
 

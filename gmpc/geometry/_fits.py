@@ -13,6 +13,7 @@ __all__ = ["fit_line", "fit_plane", "fit_circle", "fit_sphere", "fit_cylinder"]
 
 _LINE_LANE, _PLANE_LANE = LANES["line"], LANES["plane"]
 _CIRCLE_LANE, _SPHERE_LANE = LANES["circle"], LANES["sphere"]
+_CIRCLE_MCC, _SPHERE_MCC = _circumscribed.circle_lane, _circumscribed.sphere_lane
 
 register("line", "least_squares", dims=(2, 3), min_points=2)(_leastsq.line_least_squares)
 register("plane", "least_squares", dims=(3,), min_points=3)(_leastsq.plane_least_squares)
@@ -29,15 +30,11 @@ from . import _form3d, _minzone  # noqa: E402, F401  (the Chebyshev-type methods
 
 
 def _fit(feature: str, points: Any, method: str, options: dict[str, Any]):
-    """The minimum-circumscribed fast lane, then the registry (which names every error).
+    """The registry's fit, which validates the input and names every error.
 
-    Each public fit tries its least-squares lane itself, before this: a 5 us line fit
-    notices even one call level.
+    Each public fit tries its fast lanes (least squares, minimum circumscribed) itself
+    first: a 5 us line fit notices even one call level.
     """
-    if method == "minimum_circumscribed" and not options:
-        fit = _circumscribed.quick(feature, points)
-        if fit is not None:
-            return fit
     return dispatch(feature, points, method, options)
 
 
@@ -136,8 +133,13 @@ def fit_circle(points: Any, *, method: str = "least_squares", **options: Any) ->
     >>> round(fit.radius, 12), fit.center.round(12).tolist()
     (1.0, [0.0, 0.0])
     """
-    if method == "least_squares" and not options:
-        fit = _CIRCLE_LANE(points)
+    if not options:
+        if method == "least_squares":
+            fit = _CIRCLE_LANE(points)
+        elif method == "minimum_circumscribed":
+            fit = _CIRCLE_MCC(points)
+        else:
+            fit = None
         if fit is not None:
             return fit
     return _fit("circle", points, method, options)
@@ -166,8 +168,13 @@ def fit_sphere(points: Any, *, method: str = "least_squares", **options: Any) ->
         `form_error` is the sphericity about the fitted centre; Chebyshev-type fits
         carry `contacts`, `certified` and `notes`.
     """
-    if method == "least_squares" and not options:
-        fit = _SPHERE_LANE(points)
+    if not options:
+        if method == "least_squares":
+            fit = _SPHERE_LANE(points)
+        elif method == "minimum_circumscribed":
+            fit = _SPHERE_MCC(points)
+        else:
+            fit = None
         if fit is not None:
             return fit
     return _fit("sphere", points, method, options)

@@ -29,7 +29,7 @@ _MAX_ITER = 200
 # numba caches a kernel by its own file's stamp: these pins (SHA-256 prefixes of the
 # sources this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # make every edit there change this file too (see `_kernel_linalg`).
-_PINNED = {"_arc_kernels": "150095802de3", "_kernel_linalg": "c9a80e60678a"}
+_PINNED = {"_arc_kernels": "1a347f64a622", "_kernel_linalg": "c9a80e60678a"}
 
 
 @jit

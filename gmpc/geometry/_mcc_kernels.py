@@ -36,7 +36,7 @@ SPHERE_HEAD = 16
 # sources this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # make every edit there change this file too (see `_kernel_linalg`).
 _PINNED = {
-    "_arc_kernels": "150095802de3", "_ball_kernels": "9f9aa5f480d1",
+    "_arc_kernels": "1a347f64a622", "_ball_kernels": "17958e6d8929",
     "_kernel_linalg": "c9a80e60678a",
 }
 
@@ -162,7 +162,20 @@ def _first_pass(pts):
 
 @jit
 def _circle3(ax, ay, bx, by, cx, cy):
-    """Centre and radius of the circle through three points; radius -1 if collinear."""
+    """Centre and radius of the circle through three points; radius -1 if collinear.
+
+    Solved from the vertex opposite the longest side (the widest angle): from another
+    vertex of a thin triangle, such as a far outlier with two near neighbours across
+    the circle, the two edge vectors are nearly parallel and the centre loses up to
+    half its digits (1e-9 mm at 80 mm, seen).
+    """
+    ab = (bx - ax) ** 2 + (by - ay) ** 2
+    bc = (cx - bx) ** 2 + (cy - by) ** 2
+    ca = (ax - cx) ** 2 + (ay - cy) ** 2
+    if ab >= bc and ab >= ca:  # c is opposite the longest side
+        ax, ay, cx, cy = cx, cy, ax, ay
+    elif ca >= bc:  # b is
+        ax, ay, bx, by = bx, by, ax, ay
     ux, uy = bx - ax, by - ay
     vx, vy = cx - ax, cy - ay
     uu = ux * ux + uy * uy
@@ -222,12 +235,12 @@ def _welzl_2d(w, m, tol, support):
 
 @jit
 def _farthest(d2, vidx, nv, lim, keep):
-    """Keep at most `keep` of the nv violators vidx (d2 > lim), among the farthest.
+    """Keep between keep / 2 and `keep` of the nv violators vidx (d2 > lim), the farthest.
 
-    Bisects a threshold between lim and the largest d2, keeping only the violators
-    beyond it at each step (so the steps shrink), instead of sorting: the working set
-    needs far violators, not exactly the farthest `keep`. Returns the number kept,
-    compacted to the front of vidx.
+    Bisects a threshold between lim and the largest d2 instead of sorting, dropping
+    the violators below it whenever more than `keep` lie beyond it (so the steps
+    shrink): the working set needs far violators, not exactly the farthest `keep`.
+    Returns the number kept, compacted to the front of vidx.
     """
     hi = lim
     for a in range(nv):
@@ -237,13 +250,17 @@ def _farthest(d2, vidx, nv, lim, keep):
         if nv <= keep:
             break
         thr = 0.5 * (lo + hi)
+        count = 0
+        for a in range(nv):
+            count += d2[vidx[a]] > thr
+        if 2 * count < keep:  # too few beyond: look higher up, keeping them all
+            hi = thr
+            continue
         t = 0
         for a in range(nv):
             i = vidx[a]
             vidx[t] = i
             t += d2[i] > thr
-        if t == 0:  # lo and hi adjacent floats: vidx[0] is still a violator
-            return 1
         nv, lo = t, thr
     return min(nv, keep)
 
@@ -271,10 +288,13 @@ def _squared_distances(pts, c, d2):
 
 
 @jit
-def _enclose(pts, tol, d2, max_passes):
+def _enclose(pts, tol, d2, max_passes, guess):
     """Smallest circle or sphere of the points, relative to pts[0], on a growing working set.
 
-    The working set starts from 8 rows spread through the input. Each pass takes the
+    The working set starts from 8 rows spread through the input and, when `guess` (a
+    centre relative to pts[0], such as the algebraic circle's) is given, 24 to 48 of
+    the points farthest from it: on a round profile they usually hold the contacts,
+    and the first pass is the last. Each pass takes the
     exact ball of the working set (`_welzl_2d`, or `_ball_kernels._welzl` for spheres),
     the squared distances of every point from its centre and the violators; up to 48
     of the farthest join the working set after its old support. The radius grows at
@@ -290,7 +310,25 @@ def _enclose(pts, tol, d2, max_passes):
     widx = np.empty(cap, np.int64)
     w = np.empty((cap, d))
     m = 0
-    for a in range(8):
+    vidx = np.empty(n, np.int64)
+    if guess.size == d:
+        _squared_distances(pts, guess, d2)
+        mean = 0.0
+        for i in range(n):
+            mean += d2[i]
+        mean /= n
+        nv = 0
+        for i in range(n):
+            vidx[nv] = i
+            nv += d2[i] > mean
+        if nv > keep:
+            nv = _farthest(d2, vidx, nv, mean, keep)
+        for a in range(nv):
+            widx[m] = vidx[a]
+            for k in range(d):
+                w[m, k] = pts[vidx[a], k] - pts[0, k]
+            m += 1
+    for a in range(8):  # (a row already there only repeats a point: harmless)
         i = (a * n) // 8
         if m == 0 or widx[m - 1] != i:
             widx[m] = i
@@ -298,7 +336,6 @@ def _enclose(pts, tol, d2, max_passes):
                 w[m, k] = pts[i, k] - pts[0, k]
             m += 1
     support = np.empty(d + 1, np.int64)
-    vidx = np.empty(n, np.int64)
     c = np.zeros(d)
     r = 0.0
     for passes in range(1, max_passes + 1):
@@ -384,7 +421,11 @@ def mcc_circle(pts, out, check, tol_rel):
         return 2
     tol = tol_rel * big
     dev = out[CIRCLE_HEAD:]
-    c, r, support, passes = _enclose(pts, tol, dev, 200)
+    guess = np.empty(2)
+    guess[0], guess[1] = k0, k1
+    if not (abs(k0) <= COORDINATE_LIMIT and abs(k1) <= COORDINATE_LIMIT):
+        guess = np.empty(0)  # no algebraic circle (collinear-looking data)
+    c, r, support, passes = _enclose(pts, tol, dev, 200, guess)
     if passes < 0:
         return 3
     if not _spans_plane(pts, support, r):
@@ -427,7 +468,7 @@ def mcc_sphere(pts, out, check, tol_rel):
         return 2
     tol = tol_rel * big
     dev = out[SPHERE_HEAD:]
-    c, r, support, passes = _enclose(pts, tol, dev, 200)
+    c, r, support, passes = _enclose(pts, tol, dev, 200, np.empty(0))
     if passes < 0:
         return 3
     if not _spans_space(pts, support, r):

@@ -186,3 +186,24 @@ def test_head_layouts_agree():
     assert _circumscribed._CIRCLE_HEAD == _mcc_kernels.CIRCLE_HEAD
     assert _circumscribed._SPHERE_HEAD == _mcc_kernels.SPHERE_HEAD
 
+
+
+def test_circle_through_a_thin_triangle_is_accurate():
+    # A far outlier and two near neighbours across the circle (the case that once
+    # left two contacts 1e-9 mm inside their own circle at 80 mm): every vertex,
+    # in every order, within 1e-13 of the radius.
+    from gmpc.geometry import _ball_kernels
+
+    rng = np.random.default_rng(9)
+    for _ in range(200):
+        far = np.array([-120.0, 0.0]) + rng.normal(size=2)
+        a = np.array([40.0, 0.0]) + rng.normal(size=2)
+        b = a + 1e-3 * rng.normal(size=2)
+        tri = np.array([far, a, b])
+        for order in itertools.permutations(range(3)):
+            q = tri[list(order)]
+            cx, cy, r = _mcc_kernels._circle3(*q[0], *q[1], *q[2])
+            assert np.abs(np.linalg.norm(q - [cx, cy], axis=1) - r).max() <= 1e-13 * r
+            w = np.ascontiguousarray(q)
+            x0, x1, _, rb = _ball_kernels._circumball3(w, 0, 1, 2, 2)
+            assert np.abs(np.linalg.norm(q - [x0, x1], axis=1) - rb).max() <= 1e-13 * rb
