@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .._results import Contact
+from .._results import Contact, taking_ownership
 from .._validation import check_option
 from ..errors import DegenerateGeometryError
 from ._minzone_core import (
@@ -50,6 +50,12 @@ from ._numerics import (
     orient_largest_positive,
 )
 from ._results import LineFit, PlaneFit
+
+# Constructors that take ownership of the freshly computed arrays (`taking_ownership`):
+# a minimum-zone fit of 100 points spends tens of microseconds on building results.
+_CONTACT = taking_ownership(Contact)
+_LINE = taking_ownership(LineFit)
+_PLANE = taking_ownership(PlaneFit)
 
 __all__ = ["line_minimum_zone", "plane_minimum_zone", "LINE_ALGORITHMS",
            "PLANE_ALGORITHMS"]
@@ -244,8 +250,8 @@ def _finish(points, centroid, scale, q, normal, ref, tol, iterations, algorithm,
                              "but the zone is too wide for the extent of the points to "
                              "prove it global")
         contacts = tuple(
-            Contact(index=int(i), role="upper" if sg > 0 else "lower",
-                    deviation=float(scale * (z[i] - mid)))
+            _CONTACT(index=int(i), role="upper" if sg > 0 else "lower",
+                     deviation=float(scale * (z[i] - mid)))
             for i, sg in zip(ref.index, ref.sign, strict=True))
     return _build(points, centroid, scale, normal, width, mid, scale * (z - mid), contacts,
                   notes, condition, iterations, certified, algorithm)
@@ -277,18 +283,18 @@ def _build(points, centroid, scale, normal, width, mid, dev, contacts, notes, co
             normal = -normal
             common["deviations"] = -dev
             common["contacts"] = tuple(
-                Contact(index=c.index, role="lower" if c.role == "upper" else "upper",
-                        deviation=-c.deviation) for c in contacts)
-        return LineFit(direction=direction, normal=normal,
-                       parameter_names=("offset", "angle"), **common)
+                _CONTACT(index=c.index, role="lower" if c.role == "upper" else "upper",
+                         deviation=-c.deviation) for c in contacts)
+        return _LINE(direction=direction, normal=normal,
+                     parameter_names=("offset", "angle"), **common)
     oriented = orient_largest_positive(normal)
     if oriented[0] != normal[0] or oriented[1] != normal[1] or oriented[2] != normal[2]:
         common["deviations"] = -dev
         common["contacts"] = tuple(
-            Contact(index=c.index, role="lower" if c.role == "upper" else "upper",
-                    deviation=-c.deviation) for c in contacts)
-    return PlaneFit(normal=oriented, parameter_names=("offset", "tilt_1", "tilt_2"),
-                    **common)
+            _CONTACT(index=c.index, role="lower" if c.role == "upper" else "upper",
+                     deviation=-c.deviation) for c in contacts)
+    return _PLANE(normal=oriented, parameter_names=("offset", "tilt_1", "tilt_2"),
+                  **common)
 
 
 def _projected_width(x: np.ndarray, z: np.ndarray, ref_index: np.ndarray, d: int) -> float:
@@ -378,8 +384,8 @@ def _zone_compiled(points: np.ndarray):
         return None
     width, mid, cond = info.tolist()
     dev = scale * (z - mid)
-    contacts = tuple(Contact(index=int(i), role="upper" if sg > 0 else "lower",
-                             deviation=float(dev[i]))
+    contacts = tuple(_CONTACT(index=int(i), role="upper" if sg > 0 else "lower",
+                              deviation=float(dev[i]))
                      for i, sg in zip(idx.tolist(), sgn.tolist(), strict=True))
     return _build(points, centroid, scale, normal, width, mid, dev, contacts, [], cond,
                   iters, True, "exchange")
