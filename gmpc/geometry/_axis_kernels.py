@@ -198,7 +198,7 @@ def _line2(points, out, check):
     return 0
 
 
-@jit
+@jit(hold_gil=True)  # small fits only (SMALL points at most)
 def line_fit(points, out, check):
     """Least-squares line of (n, d) points into `out` (see LINE_HEAD); the status."""
     n, d = points.shape
@@ -301,7 +301,7 @@ def line_fit(points, out, check):
     return 0
 
 
-@jit
+@jit(hold_gil=True)  # small fits only (SMALL points at most)
 def plane_fit(points, out, check):
     """Least-squares plane of (n, 3) points into `out` (see PLANE_HEAD); the status.
 

@@ -17,7 +17,8 @@ import numba
 __all__ = ["jit"]
 
 
-def jit(func: Callable[..., Any] | None = None, *, reorder_sums: bool = False) -> Any:
+def jit(func: Callable[..., Any] | None = None, *, reorder_sums: bool = False,
+        hold_gil: bool = False) -> Any:
     """Compile `func` in nopython mode, cached on disk where a cache can be written.
 
     With ``reorder_sums=True`` (as ``@jit(reorder_sums=True)``) the compiler may reorder
@@ -25,8 +26,12 @@ def jit(func: Callable[..., Any] | None = None, *, reorder_sums: bool = False) -
     (4 times faster on long sums). Only for functions whose sole rounding-sensitive
     work is such a sum, where the order of terms does not matter to the answer; NaN
     and infinity keep their IEEE meaning.
+
+    Kernels release the GIL while they run, so that threads can fit in parallel,
+    except with ``hold_gil=True``: for entry points that only ever see small inputs
+    (a few microseconds), where releasing and taking it back costs 0.1 us a call.
     """
-    options: dict[str, Any] = {"nogil": True}
+    options: dict[str, Any] = {"nogil": not hold_gil}
     if reorder_sums:
         options["fastmath"] = {"reassoc", "contract"}
 

@@ -271,7 +271,7 @@ def _kasa(q, x):
     return 0
 
 
-@jit
+@jit(hold_gil=True)  # small fits only (SMALL points at most)
 def radial_fit(points, out, check):
     """Least-squares circle (d = 2) or sphere (d = 3) of (n, d) points, into `out`.
 
