@@ -177,9 +177,31 @@ def _lane(dims: tuple[int, ...], least: int, build):
     return lane
 
 
+def _line_lane(points: object):
+    """The line's lane (see `_lane`), with the planar fit inline.
+
+    The most frequent small fit, where one call level is 3 % of the time.
+    """
+    if (_tiers._switched and type(points) is np.ndarray and points.dtype is _F64
+            and points.ndim == 2 and points.flags.c_contiguous):
+        n, d = points.shape
+        if d == 2 and 2 <= n <= SMALL:
+            out = np.empty(15 + n)
+            if (_loaded[0] if _loaded else _kernels()[0]).line_fit(points, out, True):
+                return None
+            out.setflags(write=False)  # and with it every view the result holds
+            form, rms, cond, has_cov, certified = out[_F2].tolist()
+            return _LINE(n, out[_P2], out[_D2], out[_N2], form, out[_DEV2], rms,
+                         out[_C2].reshape(2, 2) if has_cov else None, _NAMES2, cond,
+                         certified > 0.0)
+        if d == 3 and 2 <= n <= SMALL:
+            return line(points, True)
+    return None
+
+
 # The lanes, with the dimensions and least number of points the registry accepts for
 # method "least_squares".
-LANES = {"line": _lane((2, 3), 2, line), "plane": _lane((3,), 3, plane),
+LANES = {"line": _line_lane, "plane": _lane((3,), 3, plane),
          "circle": _lane((2,), 3, circle), "sphere": _lane((3,), 4, sphere)}
 
 
