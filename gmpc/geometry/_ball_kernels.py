@@ -17,7 +17,8 @@ import numpy as np
 
 from ._jit import jit
 
-__all__ = ["enclose", "enclose_from", "moments", "support_weights", "hull_certificate",
+__all__ = ["enclose", "enclose_from", "support_rows", "regrown", "moments",
+           "support_weights", "hull_certificate",
            "certified", "seed", "radii", "radii_into", "deviations_into"]
 
 
@@ -259,11 +260,10 @@ def _solve3(s):
 
 
 @jit
-def seed(pts, origin, kasa):
+def seed(pts, origin):
     """One pass: the points extreme along the +-axes, the axes' sum and x - y.
 
-    Returns (indices of the 8 extremes, the largest |coordinate - origin|, the
-    algebraic (Kasa) circle centre relative to origin when `kasa`, else zeros). The
+    Returns (indices of the 8 extremes, the largest |coordinate - origin|). The
     branches are running maxima, rarely taken, so they cost little.
     """
     n, d = pts.shape
@@ -271,7 +271,6 @@ def seed(pts, origin, kasa):
     o0, o1 = origin[0], origin[1]
     o2 = origin[2] if d == 3 else 0.0
     b0 = b1 = b2 = b3 = b4 = b5 = b6 = b7 = -np.inf
-    sx = sy = sxx = sxy = syy = sbx = sby = sb = 0.0
     for i in range(n):
         e0, e1, e2 = pts[i, 0] - o0, pts[i, 1] - o1, _at(pts, i, 2, d) - o2
         if e0 > b0:
@@ -290,24 +289,7 @@ def seed(pts, origin, kasa):
             b6, arg[6] = e0 + e1 + e2, i
         if e0 - e1 > b7:
             b7, arg[7] = e0 - e1, i
-        if kasa:
-            b = e0 * e0 + e1 * e1
-            sx += e0
-            sy += e1
-            sxx += e0 * e0
-            sxy += e0 * e1
-            syy += e1 * e1
-            sbx += b * e0
-            sby += b * e1
-            sb += b
-    big = max(b0, b1, b2, b3, b4, b5)
-    centre = np.zeros(2)
-    if kasa:
-        # x^2 + y^2 = 2 a x + 2 b y + c, by its normal equations.
-        m = np.array([[sxx, sxy, sx, sbx], [sxy, syy, sy, sby], [sx, sy, float(n), sb]])
-        sol = _solve3(m)
-        centre[0], centre[1] = 0.5 * sol[0], 0.5 * sol[1]
-    return arg, big, centre
+    return arg, max(b0, b1, b2, b3, b4, b5)
 
 
 @jit
@@ -316,7 +298,7 @@ def enclose(pts, origin, tol, max_passes):
 
     A negative tol is relative: -tol times the largest |coordinate - origin|.
     """
-    arg, big, _ = seed(pts, origin, False)
+    arg, big = seed(pts, origin)
     if tol < 0.0:
         tol = -tol * big
     return enclose_from(pts, origin, tol, arg, max_passes)
@@ -379,42 +361,59 @@ def enclose_from(pts, origin, tol, arg, max_passes):
                     if vd2[a] < vd2[low]:
                         low = a
         if nv == 0:
-            out = np.empty(d + 1, np.int64)
-            ns = 0
-            for a in range(d + 1):
-                if support[a] >= 0:
-                    out[ns] = widx[support[a]]
-                    ns += 1
-            return c, r, out[:ns], passes
-        # New order: support, the violators, the rest of the old working set.
-        size = m + nv
-        if size > cap:
-            while cap < size:
-                cap *= 2
-        nw = np.empty((cap, d))
-        nidx = np.empty(cap, np.int64)
-        used = np.zeros(m, np.bool_)
-        t = 0
-        for a in range(d + 1):
-            s = support[a]
-            if s >= 0 and not used[s]:
-                used[s] = True
-                nidx[t] = widx[s]
-                nw[t] = w[s]
-                t += 1
-        for a in range(nv):
-            nidx[t] = vidx[a]
-            for k in range(d):
-                nw[t, k] = pts[vidx[a], k] - origin[k]
-            t += 1
-        for a in range(m):
-            if not used[a]:
-                nidx[t] = widx[a]
-                nw[t] = w[a]
-                t += 1
-        w, widx, m = nw, nidx, t
+            return c, r, support_rows(widx, support), passes
+        w, widx, m = regrown(pts, origin, w, widx, m, support, vidx, nv)
     out = np.empty(0, np.int64)
     return c, r, out, -1
+
+
+@jit
+def support_rows(widx, support):
+    """The input rows of a working set's support (its -1 slots dropped)."""
+    out = np.empty(support.size, np.int64)
+    ns = 0
+    for a in range(support.size):
+        if support[a] >= 0:
+            out[ns] = widx[support[a]]
+            ns += 1
+    return out[:ns]
+
+
+@jit
+def regrown(pts, origin, w, widx, m, support, vidx, nv):
+    """The next working set: the support, then the violators vidx[:nv], then the rest.
+
+    Support first, so that the next Welzl run starts from the last ball. Rows are
+    stored relative to `origin`. Returns (rows, their input indices, their number).
+    """
+    d = pts.shape[1]
+    cap = w.shape[0]
+    while cap < m + nv:
+        cap *= 2
+    nw = np.empty((cap, d))
+    nidx = np.empty(cap, np.int64)
+    used = np.zeros(m, np.bool_)
+    t = 0
+    for a in range(support.size):
+        s = support[a]
+        if s >= 0 and not used[s]:
+            used[s] = True
+            nidx[t] = widx[s]
+            for k in range(d):
+                nw[t, k] = w[s, k]
+            t += 1
+    for a in range(nv):
+        nidx[t] = vidx[a]
+        for k in range(d):
+            nw[t, k] = pts[vidx[a], k] - origin[k]
+        t += 1
+    for a in range(m):
+        if not used[a]:
+            nidx[t] = widx[a]
+            for k in range(d):
+                nw[t, k] = w[a, k]
+            t += 1
+    return nw, nidx, t
 
 
 # --- optimality of a ball, and what the result needs ----------------------------------

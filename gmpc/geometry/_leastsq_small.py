@@ -135,19 +135,24 @@ _P2, _D2, _N2, _C2, _F2, _DEV2 = (slice(0, 2), slice(2, 4), slice(4, 6), slice(6
 _NAMES2 = _LINE_NAMES[2]
 
 
+def _line2(points: np.ndarray, n: int, check: bool) -> LineFit | None:
+    """The planar least-squares line on the compiled kernel (see `line`)."""
+    out = np.empty(15 + n)
+    if (_loaded[0] if _loaded else _kernels()[0]).line_fit(points, out, check):
+        return None
+    out.setflags(write=False)  # and with it every view the result holds
+    form, rms, cond, has_cov, certified = out[_F2].tolist()
+    return _LINE(n, out[_P2], out[_D2], out[_N2], form, out[_DEV2], rms,
+                 out[_C2].reshape(2, 2) if has_cov else None, _NAMES2, cond,
+                 certified > 0.0)
+
+
 def line(points: np.ndarray, check: bool = False) -> LineFit | None:
     """Least-squares line of 2-D or 3-D points on the compiled kernel."""
-    axis = _loaded[0] if _loaded else _kernels()[0]
     n, d = points.shape
     if d == 2:
-        out = np.empty(15 + n)
-        if axis.line_fit(points, out, check):
-            return None
-        out.setflags(write=False)  # and with it every view the result holds
-        form, rms, cond, has_cov, certified = out[_F2].tolist()
-        return _LINE(n, out[_P2], out[_D2], out[_N2], form, out[_DEV2], rms,
-                     out[_C2].reshape(2, 2) if has_cov else None, _NAMES2, cond,
-                     certified > 0.0)
+        return _line2(points, n, check)
+    axis = _loaded[0] if _loaded else _kernels()[0]
     out = np.empty(axis.LINE_HEAD[3] + n)
     if axis.line_fit(points, out, check):
         return None
@@ -178,7 +183,7 @@ def _lane(dims: tuple[int, ...], least: int, build):
 
 
 def _line_lane(points: object):
-    """The line's lane (see `_lane`), with the planar fit inline.
+    """The line's lane (see `_lane`), straight to the planar fit.
 
     The most frequent small fit, where one call level is 3 % of the time.
     """
@@ -186,14 +191,7 @@ def _line_lane(points: object):
             and points.ndim == 2 and points.flags.c_contiguous):
         n, d = points.shape
         if d == 2 and 2 <= n <= SMALL:
-            out = np.empty(15 + n)
-            if (_loaded[0] if _loaded else _kernels()[0]).line_fit(points, out, True):
-                return None
-            out.setflags(write=False)  # and with it every view the result holds
-            form, rms, cond, has_cov, certified = out[_F2].tolist()
-            return _LINE(n, out[_P2], out[_D2], out[_N2], form, out[_DEV2], rms,
-                         out[_C2].reshape(2, 2) if has_cov else None, _NAMES2, cond,
-                         certified > 0.0)
+            return _line2(points, n, True)
         if d == 3 and 2 <= n <= SMALL:
             return line(points, True)
     return None

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from ._arc_kernels import chord_cover, profile_pass
-from ._ball_kernels import _solve3, _welzl, certified, moments
+from ._ball_kernels import _solve3, _welzl, certified, moments, regrown, support_rows
 from ._jit import jit
 from ._kernel_linalg import COORDINATE_LIMIT, EXTENT_FLOOR
 
@@ -36,7 +36,7 @@ SPHERE_HEAD = 16
 # sources this file compiles against, checked by tests/geometry/test_kernel_pins.py)
 # make every edit there change this file too (see `_kernel_linalg`).
 _PINNED = {
-    "_arc_kernels": "1a347f64a622", "_ball_kernels": "17958e6d8929",
+    "_arc_kernels": "1a347f64a622", "_ball_kernels": "4de17147d7c2",
     "_kernel_linalg": "c9a80e60678a",
 }
 
@@ -350,44 +350,10 @@ def _enclose(pts, tol, d2, max_passes, guess):
             vidx[nv] = i
             nv += d2[i] > lim
         if nv == 0:
-            out = np.empty(d + 1, np.int64)
-            ns = 0
-            for a in range(d + 1):
-                if support[a] >= 0:
-                    out[ns] = widx[support[a]]
-                    ns += 1
-            return c, r, out[:ns], passes
+            return c, r, support_rows(widx, support), passes
         if nv > keep:
             nv = _farthest(d2, vidx, nv, lim, keep)
-        # New order: support, the violators, the rest of the old working set.
-        size = m + nv
-        while cap < size:
-            cap *= 2
-        nw = np.empty((cap, d))
-        nidx = np.empty(cap, np.int64)
-        used = np.zeros(m, np.bool_)
-        t = 0
-        for a in range(d + 1):
-            s = support[a]
-            if s >= 0:
-                used[s] = True
-                nidx[t] = widx[s]
-                for k in range(d):
-                    nw[t, k] = w[s, k]
-                t += 1
-        for a in range(nv):
-            i = vidx[a]
-            nidx[t] = i
-            for k in range(d):
-                nw[t, k] = pts[i, k] - pts[0, k]
-            t += 1
-        for a in range(m):
-            if not used[a]:
-                nidx[t] = widx[a]
-                for k in range(d):
-                    nw[t, k] = w[a, k]
-                t += 1
-        w, widx, m = nw, nidx, t
+        w, widx, m = regrown(pts, pts[0], w, widx, m, support, vidx, nv)
     return c, r, np.empty(0, np.int64), -1
 
 
