@@ -19,7 +19,6 @@ __all__ = ["circle_minimum_circumscribed", "sphere_minimum_circumscribed", "min_
 
 # Constructors that take ownership of freshly computed arrays: a call of 1000 points
 # spends microseconds, and the dataclass constructors cost about 6 us per result.
-_CIRCLE = taking_ownership(CircleFit, read_only=True)
 _SPHERE = taking_ownership(SphereFit)
 _CONTACT = taking_ownership(Contact)
 _OUTER = taking_ownership(Contact, order=("index", "deviation"), fixed={"role": "outer"})
